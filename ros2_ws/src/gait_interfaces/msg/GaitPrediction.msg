@@ -1,0 +1,16 @@
+# What the mechanics core predicts for a planned gait (dissertation eqs 6.1-6.5).
+# Names of the fiber coordinates, e.g. ['x', 'y', 'theta'] for SE(2).
+string[] fiber_coordinates
+# Net fiber displacement per cycle, starting at the identity with zero momentum (one entry per
+# fiber coordinate).
+float64[] net_displacement_per_cycle
+# Net fiber displacement after all requested cycles.
+float64[] net_displacement
+# Geometric phase I_GEO = closed integral of -A dr over one cycle (body frame, eq 6.2).
+float64[] i_geo
+# Dynamic phase I_DYN = integral of Gamma_bar rho dt over one cycle (body frame, eq 6.3).
+float64[] i_dyn
+# Gait class: 'kinematic', 'purely_dynamic' or 'kinodynamic' (Sections 6.3-6.4).
+string gait_type
+# Smallest distance (radians in base space) from the gait to the singular set; inf if none.
+float64 min_singular_distance

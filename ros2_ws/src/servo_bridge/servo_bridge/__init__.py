@@ -1,0 +1,1 @@
+"""Serial bridge to the robots' servo and motor controllers."""

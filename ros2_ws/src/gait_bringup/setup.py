@@ -15,14 +15,15 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
-        (os.path.join('share', PACKAGE, 'config/robots'), glob(os.path.join('config/robots', '*'))),
-        (os.path.join('share', PACKAGE, 'launch'), glob(os.path.join('launch', '*'))),
+        (os.path.join('share', PACKAGE, 'config', 'robots'),
+         glob(os.path.join('config', 'robots', '*.yaml'))),
+        (os.path.join('share', PACKAGE, 'launch'), glob(os.path.join('launch', '*.py'))),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',
-    description='Robot configurations, launch files and gaitctl, the command line of the running gait suite',
+    description='Robot configurations, launch files and gaitctl',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={

@@ -1,8 +1,5 @@
 """Install gait_executor (ament_python)."""
 
-from glob import glob
-import os
-
 from setuptools import find_packages, setup
 
 PACKAGE = 'gait_executor'
@@ -20,7 +17,7 @@ setup(
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',
-    description='Fixed-rate trajectory streaming to the joints, and rosbag2 recording, replay and analysis of gait experiments',
+    description='Fixed-rate trajectory executor and rosbag2 experiment tools',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={

@@ -1,8 +1,5 @@
 """Install gait_planner (ament_python)."""
 
-from glob import glob
-import os
-
 from setuptools import find_packages, setup
 
 PACKAGE = 'gait_planner'
@@ -20,7 +17,7 @@ setup(
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',
-    description='Geometric-mechanics core',
+    description='Geometric-mechanics core and gait planner node',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={

@@ -1,8 +1,5 @@
 """Install servo_bridge (ament_python)."""
 
-from glob import glob
-import os
-
 from setuptools import find_packages, setup
 
 PACKAGE = 'servo_bridge'
@@ -20,7 +17,7 @@ setup(
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',
-    description='Serial bridge to the servo and motor controllers of the robots',
+    description='Serial bridge to servo and motor controllers, emulators, mock bridge',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={

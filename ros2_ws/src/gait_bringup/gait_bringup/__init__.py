@@ -1,1 +1,1 @@
-"""Robot configurations, launch files and gaitctl, the command line of the running gait suite.."""
+"""Robot configurations, launch files and gaitctl."""

@@ -1,1 +1,1 @@
-"""Fixed-rate trajectory streaming to the joints, and rosbag2 recording, replay and analysis of gait experiments.."""
+"""Fixed-rate trajectory executor and rosbag2 experiment tools."""

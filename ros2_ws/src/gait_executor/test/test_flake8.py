@@ -12,4 +12,4 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 @pytest.mark.linter
 def test_flake8() -> None:
     rc, errors = main_with_errors(argv=[str(PACKAGE_DIR)])
-    assert rc == 0, 'Found %d code style errors / warnings:\n' % len(errors) + '\n'.join(errors)
+    assert rc == 0, f'Found {len(errors)} code style errors / warnings:\n' + '\n'.join(errors)

@@ -1,1 +1,1 @@
-"""Geometric-mechanics core."""
+"""Geometric-mechanics core and gait planner node."""

@@ -1,1 +1,1 @@
-"""Serial bridge to the robots' servo and motor controllers."""
+"""Serial bridge to servo and motor controllers, emulators, mock bridge."""

@@ -1,4 +1,5 @@
-"""gaitctl: the command line of the running gait suite.
+"""
+gaitctl: the command line of the running gait suite.
 
 These machines lack the ``ros2`` command line, so ``gaitctl`` provides the verbs a user
 needs (``run``, ``up``, ``list``, ``plan``, ``execute``, ``stop``, ``record``, ``replay``,

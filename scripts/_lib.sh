@@ -1,7 +1,7 @@
 # Shared helpers of scripts/setup, scripts/test and scripts/demo (sourced, not run).
 # shellcheck shell=bash
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-VENV="$ROOT/.venv"
+VENV="${GAIT_VENV:-$ROOT/.venv}"
 WS="$ROOT/ros2_ws"
 
 die() {

@@ -1,0 +1,32 @@
+"""
+rosbag2 bags for gait experiments, without rclpy: write, read, recover, describe.
+
+The bags are rosbag2 version 9 with MCAP storage and the Jazzy message definitions, the
+format ``ros2 bag record`` writes on a full ROS 2 install, split into files of bounded
+duration so that a killed recorder loses at most the file being written (see
+:mod:`gait_executor.bag.writer` and :mod:`gait_executor.bag.recover`).
+"""
+
+from .errors import BagError
+from .info import format_info
+from .metadata import FileInfo, load_metadata, REQUIRED_KEYS, TopicInfo
+from .reader import BagMessage, BagReader
+from .recover import recover_bag, RecoverReport
+from .types import message_definition, suite_typestore
+from .writer import BagWriter
+
+__all__ = [
+    'REQUIRED_KEYS',
+    'BagError',
+    'BagMessage',
+    'BagReader',
+    'BagWriter',
+    'FileInfo',
+    'RecoverReport',
+    'TopicInfo',
+    'format_info',
+    'load_metadata',
+    'message_definition',
+    'recover_bag',
+    'suite_typestore',
+]

@@ -1,0 +1,70 @@
+"""
+Message types of the suite for rosbags: the Jazzy type store plus ``gait_interfaces``.
+
+The suite's own messages (``gait_interfaces/msg/*``) are registered from their ``.msg``
+files, looked up in every prefix of ``AMENT_PREFIX_PATH`` (``share/gait_interfaces/msg``)
+and, as a fallback, in the source tree next to this package.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+import os
+from pathlib import Path
+
+from rosbags.typesys import get_typestore, get_types_from_msg, Stores
+from rosbags.typesys.store import Typestore
+
+from .errors import BagError
+
+__all__ = ['interface_msg_dirs', 'message_definition', 'suite_typestore']
+
+_INTERFACE_PACKAGES = ('gait_interfaces',)
+
+
+def interface_msg_dirs(package: str = 'gait_interfaces') -> list[Path]:
+    """Return the directories holding ``package``'s ``.msg`` files, best first."""
+    found: list[Path] = []
+    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
+        if prefix:
+            candidate = Path(prefix) / 'share' / package / 'msg'
+            if candidate.is_dir():
+                found.append(candidate)
+    source = Path(__file__).resolve().parents[3] / package / 'msg'
+    if source.is_dir():
+        found.append(source)
+    return found
+
+
+@lru_cache(maxsize=1)
+def suite_typestore() -> Typestore:
+    """Return the ROS 2 Jazzy type store extended with the suite's own message types."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    for package in _INTERFACE_PACKAGES:
+        dirs = interface_msg_dirs(package)
+        if not dirs:
+            continue
+        types = {}
+        for msg_file in sorted(dirs[0].glob('*.msg')):
+            name = f'{package}/msg/{msg_file.stem}'
+            types.update(get_types_from_msg(msg_file.read_text(encoding='utf-8'), name))
+        store.register(types)
+    return store
+
+
+def message_definition(msgtype: str, store: Typestore | None = None) -> tuple[str, str]:
+    """
+    Return the ``ros2msg`` definition text and the RIHS01 hash of ``msgtype``.
+
+    :param msgtype: Full type name, e.g. ``sensor_msgs/msg/JointState``.
+    :param store: Type store to use (default: :func:`suite_typestore`).
+    :returns: ``(definition, 'RIHS01_...')``.
+    :raises BagError: When the type store does not know ``msgtype``.
+    """
+    store = store or suite_typestore()
+    if msgtype not in store.fielddefs:
+        raise BagError(
+            f'unknown message type {msgtype!r}: not in the Jazzy type store nor in '
+            'gait_interfaces; register its definition first.')
+    msgdef, _ = store.generate_msgdef(msgtype, ros_version=2)
+    return msgdef, store.hash_rihs01(msgtype)

@@ -104,7 +104,8 @@ class NodeProcess:
 
     def output(self) -> str:
         """Return everything the process printed so far."""
-        self._log.flush()
+        if not self._log.closed:
+            self._log.flush()
         return self.log_path.read_text(errors='replace')
 
     def signal(self, sig: int) -> None:

@@ -17,7 +17,7 @@ import sys
 __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitctl --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ('run', 'list', 'plan')
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,125 @@
+"""
+Helpers shared by the gaitctl verbs that talk to the running suite (rclpy imported lazily).
+
+``gaitctl`` verbs open a short-lived node in a fresh context, call a service or an action
+with a timeout, print the answer and exit; nothing here keeps state between calls.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+import contextlib
+import json
+import os
+from pathlib import Path
+import sys
+from typing import Any
+
+__all__ = ['GaitctlError', 'call_service', 'find_executable', 'message_to_dict',
+           'print_json', 'ros_node', 'spin_until']
+
+
+class GaitctlError(RuntimeError):
+    """A gaitctl verb failed (the message is printed, exit code 1)."""
+
+
+def find_executable(package: str, executable: str) -> Path:
+    """
+    Return the installed executable ``lib/<package>/<executable>`` of an ament prefix.
+
+    Searches every prefix of ``$AMENT_PREFIX_PATH`` and ``$COLCON_PREFIX_PATH`` (as
+    ``ros2 run`` does).
+
+    :raises GaitctlError: When no prefix has it (lists the package's executables if found).
+    """
+    prefixes: list[Path] = []
+    for var in ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH'):
+        for entry in os.environ.get(var, '').split(os.pathsep):
+            if entry:
+                prefixes.append(Path(entry))
+                prefixes.extend(p for p in Path(entry).glob('*') if var == 'COLCON_PREFIX_PATH')
+    known: set[str] = set()
+    for prefix in prefixes:
+        lib = prefix / 'lib' / package
+        candidate = lib / executable
+        if candidate.is_file():
+            return candidate
+        if lib.is_dir():
+            known.update(p.name for p in lib.iterdir() if p.is_file())
+    if known:
+        raise GaitctlError(f'package {package!r} has no executable {executable!r}; '
+                           f'executables: {", ".join(sorted(known))}.')
+    raise GaitctlError(f'package {package!r} not found on AMENT_PREFIX_PATH '
+                       '(source the workspace, or use scripts/env).')
+
+
+@contextlib.contextmanager
+def ros_node(name: str) -> Iterator[Any]:
+    """Yield a node in a fresh rclpy context; shut the context down afterwards."""
+    import rclpy
+    from rclpy.context import Context
+
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node(name, context=context,
+                             start_parameter_services=False, enable_rosout=False)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)
+
+
+def call_service(node: Any, srv_type: Any, name: str, request: Any,
+                 timeout: float = 10.0) -> Any:
+    """
+    Call a service and return the response.
+
+    :raises GaitctlError: When the service does not appear or answer within ``timeout``.
+    """
+    client = node.create_client(srv_type, name)
+    try:
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise GaitctlError(f'service {name} not available after {timeout:g} s '
+                               '(is the suite running? try: gaitctl up ROBOT --mock).')
+        future = client.call_async(request)
+        spin_until(node, future, timeout)
+        if not future.done():
+            raise GaitctlError(f'service {name} did not answer within {timeout:g} s.')
+        return future.result()
+    finally:
+        node.destroy_client(client)
+
+
+def spin_until(node: Any, future: Any, timeout: float) -> None:
+    """Spin ``node`` in its own context until ``future`` is done or ``timeout`` passes."""
+    from rclpy.executors import SingleThreadedExecutor
+
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        executor.spin_until_future_complete(future, timeout_sec=timeout)
+    finally:
+        executor.remove_node(node)
+        executor.shutdown()
+
+
+def message_to_dict(msg: Any) -> Any:
+    """Return a ROS message as plain Python data (for --json)."""
+    if hasattr(msg, 'get_fields_and_field_types'):
+        return {name: message_to_dict(getattr(msg, name))
+                for name in msg.get_fields_and_field_types()}
+    if isinstance(msg, list | tuple):
+        return [message_to_dict(v) for v in msg]
+    if hasattr(msg, 'tolist'):
+        return msg.tolist()
+    if isinstance(msg, float) and msg != msg:
+        return None
+    return msg
+
+
+def print_json(data: Any) -> None:
+    """Print data as indented JSON on stdout."""
+    json.dump(data, sys.stdout, indent=2, default=str)
+    sys.stdout.write('\n')

@@ -1,0 +1,193 @@
+"""
+The planner node ``gait_planner``: a thin ROS adapter around :mod:`gait_planner.planning`.
+
+Services ``~/list_gaits`` (gait_interfaces/ListGaits) and ``~/plan_gait``
+(gait_interfaces/PlanGait); action ``~/execute_gait`` (gait_interfaces/ExecuteGait, see
+:mod:`gait_planner.planner_node_action`); publishes ``~/joint_trajectory``
+(trajectory_msgs/JointTrajectory, reliable + transient local) and ``~/predicted_path``
+(nav_msgs/Path); subscribes ``/joint_states`` (the approach starts from the measured joints).
+No physics lives here: every answer comes from the pure planning module, and every failure
+answers ``success=False`` with a message while the node keeps serving.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from gait_interfaces.srv import ListGaits, PlanGait
+from gait_planner import planning
+from gait_planner.planner_node_msgs import (
+    gait_info_msg, path_msg, prediction_msg, request_from_msg, trajectory_msg)
+from nav_msgs.msg import Path
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange
+import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+__all__ = ['PlannerNode', 'main']
+
+#: QoS of ~/joint_trajectory and ~/predicted_path: a late-joining executor still gets the plan.
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class PlannerNode(Node):
+    """ROS adapter of the gait planner (node name ``gait_planner``)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('gait_planner', **kwargs)
+        self._declare_parameters()
+        self._lock = threading.Lock()
+        self._joint_state: dict[str, float] = {}
+        self._joint_stamp = 0.0
+        self._service_group = MutuallyExclusiveCallbackGroup()
+        self._reentrant_group = ReentrantCallbackGroup()
+        self.trajectory_pub = self.create_publisher(JointTrajectory, '~/joint_trajectory',
+                                                    LATCHED_QOS)
+        self.path_pub = self.create_publisher(Path, '~/predicted_path', LATCHED_QOS)
+        self.create_subscription(JointState, '/joint_states', self.joint_state_callback, 10,
+                                 callback_group=self._reentrant_group)
+        self.create_service(ListGaits, '~/list_gaits', self.list_gaits_callback,
+                            callback_group=self._service_group)
+        self.create_service(PlanGait, '~/plan_gait', self.plan_gait_callback,
+                            callback_group=self._service_group)
+        self._action = None
+        try:
+            from gait_planner.planner_node_action import ExecuteGaitServer
+        except ImportError as exc:  # the action module is optional for the services
+            self.get_logger().warning(f'~/execute_gait not available: {exc}')
+        else:
+            self._action = ExecuteGaitServer(self, callback_group=self._reentrant_group)
+        robot = self.settings().robot
+        if robot:
+            try:
+                planning.warm_up(robot)
+            except planning.PlanError as exc:
+                self.get_logger().warning(f'robot {robot!r} not ready: {exc}')
+        self.get_logger().info(f'gait planner ready (robot {robot or "none"!r})')
+
+    # --- parameters ---------------------------------------------------------------------
+    def _declare_parameters(self) -> None:
+        self.declare_parameter('robot', '', ParameterDescriptor(
+            description='Default robot configuration id (gait_bringup/config/robots/<robot>'
+                        '.yaml) for requests that name neither a robot nor a system.',
+            read_only=True))
+        self.declare_parameter('default_period', 0.0, ParameterDescriptor(
+            description='Seconds per cycle when a request gives period 0; 0 = the robot '
+                        "file's planner.default_period.",
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=3600.0)]))
+        self.declare_parameter('knot_spacing', 0.0, ParameterDescriptor(
+            description='Seconds between trajectory knots; 0 = the robot file\'s value.',
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0)]))
+        self.declare_parameter('max_cycles', 0, ParameterDescriptor(
+            description='Largest number of cycles one request may ask for; 0 = the robot '
+                        "file's planner.max_cycles.",
+            integer_range=[IntegerRange(from_value=0, to_value=100000, step=1)]))
+
+    def settings(self) -> planning.PlannerOverrides:
+        """Return the node's parameters as a typed record."""
+        return planning.PlannerOverrides(
+            robot=str(self.get_parameter('robot').value),
+            default_period=float(self.get_parameter('default_period').value),
+            knot_spacing=float(self.get_parameter('knot_spacing').value),
+            max_cycles=int(self.get_parameter('max_cycles').value))
+
+    # --- callbacks ----------------------------------------------------------------------
+    def joint_state_callback(self, msg: JointState) -> None:
+        """Remember the latest measured joint positions (start of the approach)."""
+        with self._lock:
+            for name, pos in zip(msg.name, msg.position, strict=False):
+                self._joint_state[name] = float(pos)
+            self._joint_stamp = self.get_clock().now().nanoseconds * 1e-9
+
+    def current_joints(self) -> dict[str, float]:
+        """Return a copy of the latest measured joint positions by name."""
+        with self._lock:
+            return dict(self._joint_state)
+
+    def list_gaits_callback(self, request: ListGaits.Request,
+                            response: ListGaits.Response) -> ListGaits.Response:
+        """Answer ~/list_gaits: systems, robots and the gaits of a robot's or system's model."""
+        response.systems = list(planning.known_systems())
+        response.robots = list(planning.known_robots())
+        try:
+            listing = planning.list_gaits(request.robot, request.system,
+                                          default_robot=self.settings().robot)
+        except planning.PlanError as exc:
+            response.success = False
+            response.message = str(exc)
+            return response
+        except Exception as exc:  # the node must keep serving: report it
+            self.get_logger().error(f'list_gaits failed: {exc!r}')
+            response.success = False
+            response.message = f'internal error: {exc!r}'
+            return response
+        response.gaits = [gait_info_msg(g) for g in listing.gaits]
+        response.success = True
+        response.message = listing.message
+        return response
+
+    def make_plan(self, request: planning.PlanRequest) -> planning.Plan:
+        """
+        Plan a request from the current joint state (used by the service and the action).
+
+        :raises planning.PlanError: When the request is invalid or cannot be planned.
+        """
+        return planning.plan_gait(request, current_joints=self.current_joints(),
+                                  overrides=self.settings())
+
+    def plan_gait_callback(self, request: PlanGait.Request,
+                           response: PlanGait.Response) -> PlanGait.Response:
+        """Answer ~/plan_gait: validate, plan and predict; success=False with a message else."""
+        try:
+            plan = self.make_plan(request_from_msg(request))
+        except planning.PlanError as exc:
+            response.success = False
+            response.message = str(exc)
+            return response
+        except Exception as exc:  # the node must keep serving: report it
+            self.get_logger().error(f'plan_gait failed: {exc!r}')
+            response.success = False
+            response.message = f'internal error while planning: {exc!r}'
+            return response
+        stamp = self.get_clock().now().to_msg()
+        response.success = True
+        response.message = plan.message
+        response.trajectory = trajectory_msg(plan)
+        response.predicted_path = path_msg(plan, stamp)
+        response.prediction = prediction_msg(plan)
+        return response
+
+    def publish_plan(self, plan: planning.Plan) -> JointTrajectory:
+        """Publish a plan on ~/joint_trajectory (stamp 0 = start now) and ~/predicted_path."""
+        traj = trajectory_msg(plan)
+        self.trajectory_pub.publish(traj)
+        self.path_pub.publish(path_msg(plan, self.get_clock().now().to_msg()))
+        return traj
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the planner node until Ctrl-C or SIGTERM."""
+    rclpy.init(args=args)
+    node = PlannerNode()
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,111 @@
+"""Conversions between the planner's pure records and ROS messages (used by the planner node)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from builtin_interfaces.msg import Duration, Time
+from gait_interfaces.msg import GaitInfo, GaitPrediction
+from gait_planner import planning
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+__all__ = ['duration_msg', 'gait_info_msg', 'path_msg', 'pose_to_xy_yaw', 'prediction_msg',
+           'request_from_msg', 'trajectory_msg']
+
+
+def duration_msg(seconds: float) -> Duration:
+    """Return a builtin_interfaces/Duration of ``seconds`` (>= 0)."""
+    ns = round(seconds * 1e9)
+    return Duration(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def request_from_msg(msg: Any) -> planning.PlanRequest:
+    """Return the PlanRequest of a PlanGait request or an ExecuteGait goal."""
+    return planning.PlanRequest(
+        robot=str(msg.robot).strip(), system=str(msg.system).strip(),
+        gait=str(msg.gait).strip(), expressions=tuple(str(e) for e in msg.expressions),
+        period=float(msg.period), cycles=int(msg.cycles),
+        amplitude_scale=float(msg.amplitude_scale),
+        direction_goal=str(msg.direction_goal).strip())
+
+
+def gait_info_msg(gait: planning.GaitSummary) -> GaitInfo:
+    """Return the GaitInfo message of a library gait."""
+    return GaitInfo(name=gait.name, system=gait.system, description=gait.description,
+                    source=gait.source, claim=gait.claim, gait_type=gait.gait_type,
+                    reconstruction=gait.reconstruction, expressions=list(gait.expressions))
+
+
+def trajectory_msg(plan: planning.Plan) -> JointTrajectory:
+    """
+    Return the plan as a JointTrajectory with stamp 0 (= start when received).
+
+    Every point has positions, velocities and accelerations (quintic interpolation in the
+    executor).
+    """
+    msg = JointTrajectory()
+    msg.header.frame_id = ''
+    msg.header.stamp = Time(sec=0, nanosec=0)
+    msg.joint_names = list(plan.joint_names)
+    points = []
+    for i, t in enumerate(plan.times):
+        points.append(JointTrajectoryPoint(
+            positions=[float(v) for v in plan.positions[i]],
+            velocities=[float(v) for v in plan.velocities[i]],
+            accelerations=[float(v) for v in plan.accelerations[i]],
+            time_from_start=duration_msg(float(t))))
+    msg.points = points
+    return msg
+
+
+def pose_to_xy_yaw(group: str, pose: Any) -> tuple[float, float, float, tuple[float, ...]]:
+    """
+    Return (x, y, yaw, quaternion xyzw) of a fiber pose for a planar picture of the motion.
+
+    SE(2): (x, y, theta); SO(2): (0, 0, theta); SO(3) with L_g = Rz(gamma) Ry(beta) Rx(alpha):
+    the quaternion of that rotation and yaw = gamma.
+    """
+    if group == 'SE(2)':
+        x, y, th = (float(v) for v in pose)
+        return x, y, th, (0.0, 0.0, math.sin(th / 2), math.cos(th / 2))
+    if group == 'SO(2)':
+        th = float(pose[0])
+        return 0.0, 0.0, th, (0.0, 0.0, math.sin(th / 2), math.cos(th / 2))
+    alpha, beta, gamma = (float(v) for v in pose)
+    cr, sr = math.cos(alpha / 2), math.sin(alpha / 2)
+    cp, sp = math.cos(beta / 2), math.sin(beta / 2)
+    cy, sy = math.cos(gamma / 2), math.sin(gamma / 2)
+    quat = (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+    return 0.0, 0.0, gamma, quat
+
+
+def path_msg(plan: planning.Plan, stamp: Time, frame_id: str = 'odom') -> Path:
+    """Return the predicted body path over the whole trajectory as a nav_msgs/Path."""
+    msg = Path()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    for pose in plan.path_poses:
+        x, y, _, quat = pose_to_xy_yaw(plan.group, pose)
+        ps = PoseStamped()
+        ps.header.frame_id = frame_id
+        ps.header.stamp = stamp
+        ps.pose.position.x = x
+        ps.pose.position.y = y
+        (ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z,
+         ps.pose.orientation.w) = quat
+        msg.poses.append(ps)
+    return msg
+
+
+def prediction_msg(plan: planning.Plan) -> GaitPrediction:
+    """Return the GaitPrediction of a plan."""
+    return GaitPrediction(
+        fiber_coordinates=list(plan.fiber_coordinates),
+        net_displacement_per_cycle=[float(v) for v in plan.net_displacement_per_cycle],
+        net_displacement=[float(v) for v in plan.net_displacement],
+        i_geo=[float(v) for v in plan.i_geo], i_dyn=[float(v) for v in plan.i_dyn],
+        gait_type=plan.gait_type, min_singular_distance=float(plan.min_singular_distance))

@@ -264,6 +264,13 @@ class SystemDescription:
         if self.wheels and spatial:
             raise ModelError(f'system {self.id}: wheels need a planar fiber, got '
                              f'{self.group}.')
+        scaling = self.momentum_scaling
+        if scaling is not None:
+            if isinstance(scaling, (tuple, list)):
+                scaling = tuple(_expr(c, f'system {self.id} momentum_scaling') for c in scaling)
+            else:
+                scaling = _expr(scaling, f'system {self.id} momentum_scaling')
+            object.__setattr__(self, 'momentum_scaling', scaling)
         allowed = set(self.base) | {p.symbol for p in self.parameters}
         for expr in self.expressions():
             extra = expr.free_symbols - allowed
@@ -281,13 +288,6 @@ class SystemDescription:
             sets[str(set_name)] = dict(overrides)
             self.resolve_parameters(overrides)
         object.__setattr__(self, 'parameter_sets', sets)
-        scaling = self.momentum_scaling
-        if scaling is not None:
-            if isinstance(scaling, (tuple, list)):
-                scaling = tuple(_expr(c, f'system {self.id} momentum_scaling') for c in scaling)
-            else:
-                scaling = _expr(scaling, f'system {self.id} momentum_scaling')
-            object.__setattr__(self, 'momentum_scaling', scaling)
 
     # -- convenience ----------------------------------------------------------------------
     @property

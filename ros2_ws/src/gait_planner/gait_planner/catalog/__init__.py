@@ -9,12 +9,15 @@ Each module ``gait_planner.catalog.<id>`` exposes ``DESCRIPTION``, a
 from __future__ import annotations
 
 import importlib
-import importlib.util
+from pathlib import Path
+from typing import TYPE_CHECKING
 
-from gait_planner.description import SystemDescription
 from gait_planner.errors import ModelError
 
-__all__ = ['SYSTEM_IDS', 'available_system_ids', 'get_description']
+if TYPE_CHECKING:  # the description module imports sympy; keep the registry light
+    from gait_planner.description import SystemDescription
+
+__all__ = ['SYSTEM_IDS', 'available_system_ids', 'get_description', 'module_path']
 
 #: Catalog ids in the dissertation's order (sections 7.1.1, 7.1.2, 7.1.3, 7.2.1, 7.3, 7.4.1,
 #: 7.4.2 and 9.1).
@@ -32,8 +35,24 @@ SYSTEM_IDS: tuple[str, ...] = (
 
 def available_system_ids() -> tuple[str, ...]:
     """Return the ids of :data:`SYSTEM_IDS` whose catalog module is present."""
-    return tuple(sid for sid in SYSTEM_IDS
-                 if importlib.util.find_spec(f'{__name__}.{sid}') is not None)
+    here = Path(__file__).resolve().parent
+    return tuple(sid for sid in SYSTEM_IDS if (here / f'{sid}.py').is_file())
+
+
+def _check_id(system_id: str) -> None:
+    if system_id not in SYSTEM_IDS:
+        raise ModelError(f'unknown system {system_id!r}; known systems: '
+                         f'{", ".join(SYSTEM_IDS)}.')
+
+
+def module_path(system_id: str) -> Path:
+    """
+    Return the source file of the catalog module of ``system_id`` (without importing it).
+
+    :raises ModelError: for an unknown id.
+    """
+    _check_id(system_id)
+    return Path(__file__).resolve().parent / f'{system_id}.py'
 
 
 def get_description(system_id: str) -> SystemDescription:
@@ -45,9 +64,9 @@ def get_description(system_id: str) -> SystemDescription:
     :raises ModelError: for an unknown id (the message lists the known ids) or a system
         whose module is not present.
     """
-    if system_id not in SYSTEM_IDS:
-        raise ModelError(f'unknown system {system_id!r}; known systems: '
-                         f'{", ".join(SYSTEM_IDS)}.')
+    from gait_planner.description import SystemDescription
+
+    _check_id(system_id)
     module_name = f'{__name__}.{system_id}'
     try:
         module = importlib.import_module(module_name)

@@ -159,7 +159,7 @@ class LieGroup:
         Integrate ``g_dot = T_e L_g xi(t)`` with a fourth-order Magnus method.
 
         Each step of length h uses the two Gauss-Legendre nodes and
-        ``Omega = h/2 (xi_a + xi_b) + sqrt(3) h^2/12 [xi_b, xi_a]``, then ``g <- g exp(Omega)``:
+        ``Omega = h/2 (xi_a + xi_b) + sqrt(3) h^2/12 [xi_a, xi_b]``, then ``g <- g exp(Omega)``:
         exact for constant xi, fourth order for smooth xi, and the result stays on the group.
 
         :param g0: initial coordinates, shape (dim,).
@@ -194,7 +194,7 @@ class LieGroup:
                 xa = _as_array(xi_fn(t + c * h), 'xi_fn(t)')
                 xb = _as_array(xi_fn(t + (1.0 - c) * h), 'xi_fn(t)')
                 omega = 0.5 * h * (xa + xb) + (np.sqrt(3.0) / 12.0) * h * h * (
-                    self.ad(xb) @ xa)
+                    self.ad(xa) @ xb)
                 g = g @ self.exp_matrix(omega)
             out[n + 1] = self.coords(g)
         if self.angle_indices:

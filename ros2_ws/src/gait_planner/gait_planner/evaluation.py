@@ -29,6 +29,7 @@ import numpy as np
 
 from gait_planner.errors import GaitError
 from gait_planner.gaits.base import Gait
+import itertools
 
 __all__ = [
     'KINEMATIC_RTOL',
@@ -69,7 +70,7 @@ def _panels(gait: Gait, cycles: int, per_piece: int) -> tuple[np.ndarray, np.nda
     """Split [0, cycles*period] at the gait's breakpoints into equal panels per piece."""
     breaks = gait.breakpoints(cycles)
     a, b = [], []
-    for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
+    for lo, hi in itertools.pairwise(breaks):
         edges = np.linspace(lo, hi, per_piece + 1)
         a.append(edges[:-1])
         b.append(edges[1:])
@@ -78,7 +79,7 @@ def _panels(gait: Gait, cycles: int, per_piece: int) -> tuple[np.ndarray, np.nda
 
 def _panel_count(gait: Gait, cycles: int, per_cycle: int) -> int:
     pieces = max(1, len(gait.breakpoints(cycles)) - 1)
-    return max(2, int(math.ceil(per_cycle * cycles / pieces)))
+    return max(2, math.ceil(per_cycle * cycles / pieces))
 
 
 def geometric_phase_line(model: Any, gait: Gait, *, cycles: int = 1, panels: int = 64,
@@ -108,7 +109,7 @@ def _monotone_pieces(gait: Gait, samples: int = 400) -> list[tuple[float, float]
 
     breaks = gait.breakpoints(1)
     pieces: list[tuple[float, float]] = []
-    for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
+    for lo, hi in itertools.pairwise(breaks):
         ts = np.linspace(lo, hi, samples + 1)
         xd = gait.r_dot(ts)[0]
         scale = np.max(np.abs(xd))
@@ -124,7 +125,7 @@ def _monotone_pieces(gait: Gait, samples: int = 400) -> list[tuple[float, float]
                 cuts.append(float(brentq(lambda s: float(gait.r_dot(s)[0]), ts[k], ts[k + 1],
                                          xtol=1e-15, rtol=4.5e-16)))
         cuts.append(hi)
-        for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True):
+        for c0, c1 in itertools.pairwise(cuts):
             if c1 - c0 > 1e-13:
                 x0, x1 = gait.r(np.array([c0, c1]))[0]
                 if abs(x1 - x0) > 1e-13:
@@ -166,7 +167,7 @@ def _area_2d(model: Any, gait: Gait, order_x: int, order_y: int) -> np.ndarray:
     wu = 0.5 * math.pi * wu
     gy, wy = np.polynomial.legendre.leggauss(order_y)
     total = np.zeros(int(model.l))
-    for xa, xb in zip(xs[:-1], xs[1:], strict=True):
+    for xa, xb in itertools.pairwise(xs):
         if xb - xa < 1e-13:
             continue
         xn = xa + 0.5 * (xb - xa) * (1.0 - np.cos(u))

@@ -63,7 +63,7 @@ class FullDynamics:
 
     :param system_id: catalog id.
     :param group: 'SE(2)', 'SO(2)' or 'SO(3)'.
-    :param l: fiber dimension.
+    :param nl: fiber dimension l.
     :param m: base dimension.
     :param n_wheels: number of Pfaffian rows.
     :param terms: ``terms(q, q_dot) -> (M, h, W, Wdot_qdot)`` with shapes
@@ -76,7 +76,7 @@ class FullDynamics:
 
     system_id: str
     group: str
-    l: int
+    nl: int
     m: int
     n_wheels: int
     terms: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, ...]]
@@ -89,27 +89,27 @@ class FullDynamics:
         """
         Return g_dot at rest-momentum: W q_dot = 0 and N^T dL/dg_dot = 0 (N spans ker W_g).
 
-        :param q: full configuration (l + m,).
+        :param q: full configuration (nl + m,).
         :param r_dot: shape velocity (m,).
-        :returns: fiber coordinate rates (l,).
+        :returns: fiber coordinate rates (nl,).
         """
-        l = self.l
-        qd0 = np.concatenate([np.zeros(l), r_dot])
+        nl = self.nl
+        qd0 = np.concatenate([np.zeros(nl), r_dot])
         M, _h, W, _w = self.terms(q, qd0)
         rows = []
         rhs = []
         if self.n_wheels:
-            Wg, Wr = W[:, :l], W[:, l:]
-            u, s, vt = np.linalg.svd(Wg)
+            Wg, Wr = W[:, :nl], W[:, nl:]
+            _u, s, vt = np.linalg.svd(Wg)
             rank = int(np.sum(s > 1e-10 * max(1.0, s[0])))
             rows.append(Wg)
             rhs.append(-Wr @ r_dot)
             N = vt[rank:].T
         else:
-            N = np.eye(l)
+            N = np.eye(nl)
         if N.shape[1]:
-            rows.append(N.T @ M[:l, :l])
-            rhs.append(-N.T @ M[:l, l:] @ r_dot)
+            rows.append(N.T @ M[:nl, :nl])
+            rhs.append(-N.T @ M[:nl, nl:] @ r_dot)
         A = np.vstack(rows)
         b = np.concatenate(rhs)
         sol, *_ = np.linalg.lstsq(A, b, rcond=None)
@@ -122,25 +122,25 @@ class FullDynamics:
 
         :raises GaitError: if the constraint/mass block is singular.
         """
-        l = self.l
+        nl = self.nl
         M, h, W, w = self.terms(q, q_dot)
-        Mgg, Mgr = M[:l, :l], M[:l, l:]
-        rhs_g = -(Mgr @ r_ddot + h[:l])
+        Mgg, Mgr = M[:nl, :nl], M[:nl, nl:]
+        rhs_g = -(Mgr @ r_ddot + h[:nl])
         if not self.n_wheels:
             return np.linalg.solve(Mgg, rhs_g)
-        Wg, Wr = W[:, :l], W[:, l:]
+        Wg, Wr = W[:, :nl], W[:, nl:]
         c = W.shape[0]
-        K = np.zeros((l + c, l + c))
-        K[:l, :l] = Mgg
-        K[:l, l:] = -Wg.T
-        K[l:, :l] = Wg
+        K = np.zeros((nl + c, nl + c))
+        K[:nl, :nl] = Mgg
+        K[:nl, nl:] = -Wg.T
+        K[nl:, :nl] = Wg
         rhs = np.concatenate([rhs_g, -(Wr @ r_ddot + w)])
         try:
             sol = np.linalg.solve(K, rhs)
         except np.linalg.LinAlgError:
             raise GaitError(f'{self.system_id}: constrained mass matrix is singular at '
                             f'q = {np.round(q, 6).tolist()}.') from None
-        return sol[:l]
+        return sol[:nl]
 
 
 def _lambdify(args: list[sp.Symbol], exprs: list[sp.Expr]) -> Callable[..., list[float]]:
@@ -170,11 +170,11 @@ def build_full_dynamics(description: SystemDescription,
         fib = [sp.Symbol('q_th', real=True)]
     else:
         fib = list(sp.symbols('q_al q_be q_ga', real=True))
-    l = len(fib)
+    nl = len(fib)
     q = fib + base
-    qd = list(sp.symbols(f'qd0:{l + m}', real=True))
+    qd = list(sp.symbols(f'qd0:{nl + m}', real=True))
     qd_vec = sp.Matrix(qd)
-    n = l + m
+    n = nl + m
     M = sp.zeros(n, n)
     h = sp.zeros(n, 1)
     pos_exprs: list[sp.Expr] = []
@@ -260,5 +260,5 @@ def build_full_dynamics(description: SystemDescription,
             vals = fang(*qv)
             return np.array([np.broadcast_to(v, qv.shape[1:]) for v in vals], dtype=float)
 
-    return FullDynamics(description.id, group, l, m, c, terms, positions,
+    return FullDynamics(description.id, group, nl, m, c, terms, positions,
                         np.asarray(masses), np.asarray(inertias) if inertias else None, angles)

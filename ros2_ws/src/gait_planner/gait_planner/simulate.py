@@ -31,6 +31,7 @@ from gait_planner.evaluation import (
     classify, dynamic_phase, gauss_nodes, geometric_phase_line,
 )
 from gait_planner.gaits.base import Gait
+import itertools
 
 __all__ = [
     'MAX_CYCLES',
@@ -207,8 +208,8 @@ def _steps(gait: Gait, cycles: int, per_cycle: int) -> np.ndarray:
     breaks = gait.breakpoints(cycles)
     total = float(breaks[-1])
     edges = [np.array([0.0])]
-    for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
-        n = max(2, int(math.ceil(per_cycle * cycles * (hi - lo) / total)))
+    for lo, hi in itertools.pairwise(breaks):
+        n = max(2, math.ceil(per_cycle * cycles * (hi - lo) / total))
         edges.append(np.linspace(lo, hi, n + 1)[1:])
     return np.concatenate(edges)
 
@@ -283,28 +284,28 @@ def _full_dynamics(system_id: str, params: tuple[tuple[str, float], ...]) -> Any
 
 def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
           rtol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
-    """Integrate the full dynamics; return (g at samples (N, l), zeta (l,))."""
+    """Integrate the full dynamics; return (g at samples (N, nl), zeta (nl,))."""
     from scipy.integrate import solve_ivp
 
     dyn = _full_dynamics(model.system_id, tuple(sorted(model.parameters.items())))
     group = model.group
-    l = dyn.l
+    nl = dyn.nl
     breaks = gait.breakpoints(cycles)
     r0, rd0 = gait.r(0.0), gait.r_dot(0.0)
-    q0 = np.concatenate([np.zeros(l), r0])
-    y = np.concatenate([np.zeros(l), dyn.initial_fiber_velocity(q0, rd0), np.zeros(l)])
+    q0 = np.concatenate([np.zeros(nl), r0])
+    y = np.concatenate([np.zeros(nl), dyn.initial_fiber_velocity(q0, rd0), np.zeros(nl)])
 
     def rhs(t: float, yy: np.ndarray) -> np.ndarray:
         r, rd, rdd = gait.r(t), gait.r_dot(t), gait.r_ddot(t)
-        g, gd = yy[:l], yy[l:2 * l]
+        g, gd = yy[:nl], yy[nl:2 * nl]
         q = np.concatenate([g, r])
         qd = np.concatenate([gd, rd])
         gdd = dyn.fiber_acceleration(q, qd, rdd)
         xi = group.lifted_action(g) @ gd
         return np.concatenate([gd, gdd, xi])
 
-    out = np.empty((samples.size, l))
-    for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
+    out = np.empty((samples.size, nl))
+    for lo, hi in itertools.pairwise(breaks):
         sel = (samples >= lo) & (samples <= hi)
         sol = solve_ivp(rhs, (lo, hi), y, method='DOP853', rtol=rtol, atol=rtol,
                         dense_output=True)
@@ -312,9 +313,9 @@ def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
             raise GaitError(f'full simulation of {gait.name!r} failed at t = {sol.t[-1]:.6g}: '
                             f'{sol.message}')
         if np.any(sel):
-            out[sel] = sol.sol(samples[sel])[:l].T
+            out[sel] = sol.sol(samples[sel])[:nl].T
         y = sol.y[:, -1]
-    return out, y[2 * l:]
+    return out, y[2 * nl:]
 
 
 def _sample_times(gait: Gait, cycles: int, per_cycle: int = 200) -> np.ndarray:
@@ -461,8 +462,7 @@ def predict_motion(model: Any, t: np.ndarray, r: np.ndarray, *, r_dot: np.ndarra
     rho0v = np.broadcast_to(np.asarray(rho0, dtype=float).ravel(), (p,)).copy() \
         if p else np.zeros(0)
     k = max(1, int(substeps))
-    edges = np.concatenate([np.linspace(a, b, k + 1)[:-1] for a, b in zip(t[:-1], t[1:],
-                                                                          strict=True)]
+    edges = np.concatenate([np.linspace(a, b, k + 1)[:-1] for a, b in itertools.pairwise(t)]
                            + [t[-1:]])
     a, h = edges[:-1], np.diff(edges)
     tn = (a[:, None] + h[:, None] * _C3[None, :]).ravel()

@@ -19,3 +19,9 @@ uint64 misses
 float64 lateness_p50
 float64 lateness_p99
 float64 lateness_max
+# Duration of the running (or last) trajectory, in seconds (0 when none).
+float64 duration
+# Last event: 'accepted', 'completed', 'stopped', 'paused', 'resumed' or 'rejected: <reason>'.
+string message
+# Number of trajectories rejected since start.
+uint64 rejected

@@ -37,11 +37,13 @@ from .bag.writer import BagWriter
 __all__ = [
     'DEFAULT_TOPICS',
     'Recorder',
+    'RecordResult',
     'RecorderSettings',
     'default_bag_name',
     'import_message_class',
     'qos_from_rclpy',
     'recorder_argv',
+    'run_recorder',
     'software_versions',
     'subscription_qos',
 ]
@@ -321,3 +323,66 @@ def recorder_argv(output: Path | str, *, topics: Sequence[str] | None = None,
     if context_file is not None:
         args += ['-p', f'context_file:={context_file}']
     return args
+
+
+@dataclass(frozen=True)
+class RecordResult:
+    """What :func:`run_recorder` recorded."""
+
+    path: Path
+    message_count: int
+    topics: tuple[str, ...]
+    error: str = ''
+
+
+def run_recorder(settings: RecorderSettings, *, duration: float | None = None,
+                 stop: threading.Event | None = None,
+                 ready: threading.Event | None = None) -> RecordResult:
+    """
+    Record in this thread, in a fresh rclpy context, until ``duration`` s, ``stop`` or Ctrl-C.
+
+    Use it to record a running experiment into ``settings.output`` from a script (start it
+    in a thread and set ``stop`` to finish the bag), or run ``recorder_node`` as a process.
+
+    :param settings: What to record and where.
+    :param duration: Stop after this many seconds (None: until stopped).
+    :param stop: Set it to stop and finish the bag.
+    :param ready: Set once the bag is open and discovery has started.
+    :returns: A :class:`RecordResult` (``error`` non-empty when the bag failed).
+    :raises BagError: When the bag cannot be created.
+    """
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+    stop = stop or threading.Event()
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('gait_recorder', context=context, enable_rosout=False,
+                             start_parameter_services=False)
+    recorder: Recorder | None = None
+    try:
+        recorder = Recorder(node, settings, on_error=lambda _err: stop.set())
+        if ready is not None:
+            ready.set()
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        end = None if duration is None else time.monotonic() + duration
+        try:
+            while not stop.is_set() and context.ok() and (end is None or time.monotonic() < end):
+                executor.spin_once(timeout_sec=0.1)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            executor.shutdown()
+    finally:
+        path = settings.output
+        count, topics, error = 0, (), ''
+        if recorder is not None:
+            path = recorder.close()
+            count, topics = recorder.message_count, tuple(recorder.subscriptions)
+            error = str(recorder.error) if recorder.error is not None else ''
+        node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)
+    return RecordResult(Path(path), count, topics, error)

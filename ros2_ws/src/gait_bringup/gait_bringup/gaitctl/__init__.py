@@ -17,7 +17,7 @@ import sys
 __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitctl --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ('run', 'list', 'plan')
+COMMAND_MODULES: tuple[str, ...] = ('run', 'list', 'plan', 'record', 'replay', 'bag', 'analyze')
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,381 @@
+"""
+Predicted versus measured: the analysis of a recorded gait experiment (no rclpy).
+
+From a bag of the suite's topics this computes, per gait cycle, the net fiber displacement
+the planner predicted (``GaitPrediction.net_displacement_per_cycle``, dissertation eqs
+6.1-6.5) and the one measured by odometry, ``g_k^{-1} g_{k+1}`` in SE(2) (the displacement
+from the cycle's start pose, expressed in the body frame at that pose: the thesis'
+"starting at the identity", Section 6.1); per joint, the tracking error between commanded
+(``/joint_commands``) and measured (``/joint_states``) positions; and the executor's timing
+statistics. Figures are drawn by :mod:`gait_executor.analysis_figures` (matplotlib imported
+only there, lazily).
+
+Cycle boundaries, in execution time: the execution maps trajectory time ``tau`` to bag time
+through the executor's ``progress`` (``tau = progress * T``, ``T`` the trajectory duration);
+the trajectory starts with an approach of ``T - cycles * period`` seconds (the planner's
+``PlanGait`` trajectory: approach, then the cycles), so cycle ``k`` spans
+``tau in [approach + k*period, approach + (k+1)*period]``. ``cycles`` and ``period`` come from
+the arguments, else from the bag's custom_data ``gait_suite/gait_request``; ``cycles`` falls
+back to ``net_displacement / net_displacement_per_cycle`` of the prediction, and without a
+period the execution is split into equal cycles with no approach.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .bag.errors import BagError
+from .bag.reader import BagReader
+
+__all__ = [
+    'AnalysisResult',
+    'CycleResult',
+    'JointTracking',
+    'Series',
+    'analyze_bag',
+    'load_series',
+    'se2_relative',
+]
+
+T_COMMANDS, T_STATES, T_ODOM = '/joint_commands', '/joint_states', '/odom'
+T_PREDICTION, T_PATH = '/gait_planner/prediction', '/gait_planner/predicted_path'
+T_TRAJECTORY, T_EXECUTOR = '/gait_planner/joint_trajectory', '/gait_executor/state'
+MODE_RUNNING = 1
+
+
+def _yaw(q: Any) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def se2_relative(a: Sequence[float], b: Sequence[float]) -> np.ndarray:
+    """
+    Return ``a^{-1} b`` for SE(2) poses ``(x, y, theta)``: ``b`` seen from the frame of ``a``.
+
+    :returns: ``(dx, dy, dtheta)`` with ``dx, dy`` in ``a``'s body frame and ``dtheta``
+        unwrapped (``b[2] - a[2]``).
+    """
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return np.array([c * dx + s * dy, -s * dx + c * dy, b[2] - a[2]])
+
+
+@dataclass
+class Series:
+    """The time series an analysis needs, read from a bag (times in s from the bag start)."""
+
+    start_ns: int = 0
+    joint_names: list[str] = field(default_factory=list)
+    cmd_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    cmd_q: dict[str, np.ndarray] = field(default_factory=dict)
+    meas_t: dict[str, np.ndarray] = field(default_factory=dict)
+    meas_q: dict[str, np.ndarray] = field(default_factory=dict)
+    #: Odometry: times and poses (x, y, unwrapped yaw), shape (n, 3).
+    odom_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    odom: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Predicted path poses (x, y, yaw), shape (m, 3), in the planner's odom frame.
+    path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    prediction: Any = None
+    trajectory_duration: float | None = None
+    exec_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    exec_progress: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    exec_mode: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    executor_last: Any = None
+    custom_data: dict[str, str] = field(default_factory=dict)
+
+
+def load_series(path: Path | str) -> Series:
+    """
+    Read the suite's topics from the bag at ``path`` (missing topics stay empty).
+
+    :raises BagError: When the bag cannot be read.
+    """
+    out = Series()
+    with BagReader(path) as bag:
+        out.start_ns = bag.start_time if bag.message_count else 0
+        out.custom_data = bag.custom_data
+        present = [t for t in (T_COMMANDS, T_STATES, T_ODOM, T_PREDICTION, T_PATH,
+                               T_TRAJECTORY, T_EXECUTOR) if t in bag.topics()]
+        cmd_t: list[float] = []
+        cmd: dict[str, list[float]] = {}
+        meas: dict[str, tuple[list[float], list[float]]] = {}
+        odom_t: list[float] = []
+        odom: list[tuple[float, float, float]] = []
+        exec_rows: list[tuple[float, float, int]] = []
+        for message in bag.messages(present):
+            t = (message.timestamp - out.start_ns) * 1e-9
+            msg = bag.deserialize(message)
+            if message.topic == T_COMMANDS:
+                if not out.joint_names:
+                    out.joint_names = list(msg.name)
+                cmd_t.append(t)
+                for name, q in zip(msg.name, msg.position, strict=False):
+                    cmd.setdefault(name, []).append(float(q))
+            elif message.topic == T_STATES:
+                for name, q in zip(msg.name, msg.position, strict=False):
+                    ts, qs = meas.setdefault(name, ([], []))
+                    ts.append(t)
+                    qs.append(float(q))
+            elif message.topic == T_ODOM:
+                pose = msg.pose.pose
+                odom_t.append(t)
+                odom.append((pose.position.x, pose.position.y, _yaw(pose.orientation)))
+            elif message.topic == T_PREDICTION:
+                out.prediction = msg
+            elif message.topic == T_PATH:
+                out.path = np.array([(p.pose.position.x, p.pose.position.y,
+                                      _yaw(p.pose.orientation)) for p in msg.poses]
+                                    ).reshape(-1, 3)
+                if len(out.path):
+                    out.path[:, 2] = np.unwrap(out.path[:, 2])
+            elif message.topic == T_TRAJECTORY:
+                if len(msg.points):
+                    last = msg.points[-1].time_from_start
+                    out.trajectory_duration = last.sec + last.nanosec * 1e-9
+            elif message.topic == T_EXECUTOR:
+                exec_rows.append((t, float(msg.progress), int(msg.mode)))
+                out.executor_last = msg
+    out.cmd_t = np.array(cmd_t)
+    out.cmd_q = {k: np.array(v) for k, v in cmd.items() if len(v) == len(cmd_t)}
+    out.meas_t = {k: np.array(v[0]) for k, v in meas.items()}
+    out.meas_q = {k: np.array(v[1]) for k, v in meas.items()}
+    out.odom_t = np.array(odom_t)
+    out.odom = np.array(odom).reshape(-1, 3)
+    if len(out.odom):
+        out.odom[:, 2] = np.unwrap(out.odom[:, 2])
+    if exec_rows:
+        rows = np.array(exec_rows)
+        out.exec_t, out.exec_progress = rows[:, 0], rows[:, 1]
+        out.exec_mode = rows[:, 2].astype(int)
+    return out
+
+
+@dataclass(frozen=True)
+class CycleResult:
+    """One gait cycle: bag-time span, predicted and measured net displacement."""
+
+    index: int
+    t_start: float
+    t_end: float
+    predicted: tuple[float, ...]
+    measured: tuple[float, ...] | None
+    difference: tuple[float, ...] | None
+
+
+@dataclass(frozen=True)
+class JointTracking:
+    """Tracking error of one joint: measured minus commanded position."""
+
+    name: str
+    rms: float
+    max: float
+    samples: int
+
+
+@dataclass(frozen=True)
+class AnalysisResult:
+    """Everything :func:`analyze_bag` found; :meth:`to_dict` is the JSON summary."""
+
+    bag: str
+    duration: float
+    fiber_coordinates: tuple[str, ...]
+    cycles: tuple[CycleResult, ...]
+    predicted_net: tuple[float, ...] | None
+    measured_net: tuple[float, ...] | None
+    net_difference: tuple[float, ...] | None
+    #: ``|measured - predicted| / |predicted|`` over the translation (x, y) components, or
+    #: the rotation when there is no translation; None without both.
+    net_relative_error: float | None
+    joints: tuple[JointTracking, ...]
+    executor: dict[str, float]
+    command_intervals: dict[str, float]
+    cycle_source: str
+    warnings: tuple[str, ...] = ()
+    figures: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the machine-readable summary (JSON-serialisable; NaN becomes None)."""
+        def clean(value: Any) -> Any:
+            if isinstance(value, float) and not math.isfinite(value):
+                return None
+            if isinstance(value, dict):
+                return {k: clean(v) for k, v in value.items()}
+            if isinstance(value, list | tuple):
+                return [clean(v) for v in value]
+            return value
+        return clean(asdict(self))
+
+
+def _request(custom: dict[str, str]) -> dict[str, Any]:
+    text = custom.get('gait_suite/gait_request', '')
+    try:
+        data = yaml.safe_load(text) if text else None
+    except yaml.YAMLError:
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def _relative_error(pred: np.ndarray, meas: np.ndarray, coords: Sequence[str]) -> float | None:
+    trans = [i for i, c in enumerate(coords) if c in ('x', 'y')]
+    idx = trans if trans and np.linalg.norm(pred[trans]) > 1e-12 else list(range(len(pred)))
+    scale = float(np.linalg.norm(pred[idx]))
+    if scale <= 1e-12:
+        return None
+    return float(np.linalg.norm(meas[idx] - pred[idx]) / scale)
+
+
+def _measured(series: Series, t0: float, t1: float, coords: Sequence[str]) -> np.ndarray | None:
+    if len(series.odom_t) < 2 or t0 < series.odom_t[0] - 0.05 or t1 > series.odom_t[-1] + 0.05:
+        return None
+    pose = [np.array([np.interp(t, series.odom_t, series.odom[:, i]) for i in range(3)])
+            for t in (t0, t1)]
+    rel = se2_relative(pose[0], pose[1])
+    full = {'x': rel[0], 'y': rel[1], 'theta': rel[2]}
+    return np.array([full.get(c, np.nan) for c in coords])
+
+
+def _window(series: Series) -> tuple[np.ndarray, np.ndarray] | None:
+    """Return (bag times, trajectory fraction) samples of the execution, monotonic."""
+    if len(series.exec_t):
+        running = np.flatnonzero(series.exec_mode == MODE_RUNNING)
+        if len(running):
+            first = running[0]
+            stop = min(running[-1] + 2, len(series.exec_t))  # and the sample that ended it
+            t = series.exec_t[first:stop]
+            p = np.maximum.accumulate(np.clip(series.exec_progress[first:stop], 0.0, 1.0))
+            if len(t) >= 2 and p[-1] > p[0]:
+                return t, p
+    if len(series.cmd_t) >= 2:
+        return series.cmd_t[[0, -1]], np.array([0.0, 1.0])
+    return None
+
+
+def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | None = None,
+                approach: float | None = None) -> AnalysisResult:
+    """
+    Analyse a recorded gait experiment (see the module docstring for the cycle boundaries).
+
+    :param path: The bag directory.
+    :param cycles: Number of gait cycles (default: from the bag).
+    :param period: Seconds per cycle (default: from the bag's gait request).
+    :param approach: Seconds of approach before the first cycle (default: trajectory
+        duration minus ``cycles * period``).
+    :raises BagError: When the bag cannot be read or an argument is out of range.
+    """
+    if cycles is not None and cycles < 1:
+        raise BagError(f'cycles must be >= 1, got {cycles!r}.')
+    if period is not None and not period > 0:
+        raise BagError(f'period must be > 0 s, got {period!r}.')
+    series = load_series(path)
+    warnings: list[str] = []
+    pred = series.prediction
+    coords = tuple(pred.fiber_coordinates) if pred is not None and len(
+        pred.fiber_coordinates) else ('x', 'y', 'theta')
+    per_cycle = np.array(pred.net_displacement_per_cycle, dtype=float) if pred is not None \
+        else None
+    request = _request(series.custom_data)
+    source = 'arguments'
+    if cycles is None and int(request.get('cycles') or 0) >= 1:
+        cycles, source = int(request['cycles']), 'gait_request'
+    if cycles is None and pred is not None and per_cycle is not None and len(per_cycle):
+        k = int(np.argmax(np.abs(per_cycle)))
+        if abs(per_cycle[k]) > 1e-9 and len(pred.net_displacement) == len(per_cycle):
+            cycles, source = max(1, round(pred.net_displacement[k] / per_cycle[k])), \
+                'prediction'
+    if cycles is None:
+        cycles, source = 1, 'default'
+        warnings.append('number of cycles unknown: analysed as one cycle')
+    if period is None and float(request.get('period') or 0.0) > 0:
+        period = float(request['period'])
+    total = series.trajectory_duration
+    if approach is None:
+        approach = max(0.0, total - cycles * period) if total and period else 0.0
+    window = _window(series)
+    cycle_results: list[CycleResult] = []
+    if window is None:
+        warnings.append('no execution found (no executor state, no joint commands)')
+    else:
+        wt, wp = window
+        if total and period:
+            fractions = [(approach + k * period) / total for k in range(cycles + 1)]
+        else:
+            if period is None:
+                warnings.append('cycle period unknown: execution split into equal cycles')
+            fractions = [approach / total if total else 0.0] if approach else [0.0]
+            span = 1.0 - fractions[0]
+            fractions = [fractions[0] + span * k / cycles for k in range(cycles + 1)]
+        times = [float(np.interp(f, wp, wt)) if f <= wp[-1] + 1e-9 else math.nan
+                 for f in fractions]
+        for k in range(cycles):
+            t0, t1 = times[k], times[k + 1]
+            if math.isnan(t1):
+                warnings.append(f'cycle {k + 1} not completed in the recording')
+                break
+            meas = _measured(series, t0, t1, coords)
+            pk = tuple(float(v) for v in per_cycle) if per_cycle is not None else ()
+            diff = tuple(float(m - p) for m, p in zip(meas, pk, strict=False)) \
+                if meas is not None and pk else None
+            cycle_results.append(CycleResult(k + 1, t0, t1, pk,
+                                             tuple(float(v) for v in meas)
+                                             if meas is not None else None, diff))
+    if not len(series.odom_t):
+        warnings.append('no odometry (/odom) in the bag: measured displacement unavailable')
+    predicted_net = tuple(float(v) for v in pred.net_displacement) if pred is not None \
+        and len(pred.net_displacement) else None
+    measured_net = None
+    if cycle_results and cycle_results[-1].index == cycles:
+        meas = _measured(series, cycle_results[0].t_start, cycle_results[-1].t_end, coords)
+        measured_net = tuple(float(v) for v in meas) if meas is not None else None
+    net_diff = rel = None
+    if predicted_net is not None and measured_net is not None:
+        net_diff = tuple(m - p for m, p in zip(measured_net, predicted_net, strict=False))
+        rel = _relative_error(np.array(predicted_net), np.array(measured_net), coords)
+    stamps = [a[-1] for a in (series.cmd_t, series.odom_t, series.exec_t) if len(a)]
+    duration = float(max(stamps)) if stamps else 0.0
+    return AnalysisResult(
+        bag=str(path), duration=duration, fiber_coordinates=coords,
+        cycles=tuple(cycle_results), predicted_net=predicted_net, measured_net=measured_net,
+        net_difference=net_diff, net_relative_error=rel, joints=tuple(_tracking(series)),
+        executor=_executor_stats(series), command_intervals=_intervals(series.cmd_t),
+        cycle_source=source, warnings=tuple(warnings))
+
+
+def _tracking(series: Series) -> list[JointTracking]:
+    out = []
+    if len(series.cmd_t) < 2:
+        return out
+    for name in series.joint_names:
+        if name not in series.cmd_q or name not in series.meas_t:
+            continue
+        t, q = series.meas_t[name], series.meas_q[name]
+        inside = (t >= series.cmd_t[0]) & (t <= series.cmd_t[-1])
+        if not inside.any():
+            continue
+        err = q[inside] - np.interp(t[inside], series.cmd_t, series.cmd_q[name])
+        out.append(JointTracking(name, float(np.sqrt(np.mean(err ** 2))),
+                                 float(np.max(np.abs(err))), int(inside.sum())))
+    return out
+
+
+def _executor_stats(series: Series) -> dict[str, float]:
+    last = series.executor_last
+    if last is None:
+        return {}
+    return {'rate_hz': float(last.rate_hz), 'ticks': float(last.ticks),
+            'misses': float(last.misses), 'lateness_p50': float(last.lateness_p50),
+            'lateness_p99': float(last.lateness_p99), 'lateness_max': float(last.lateness_max)}
+
+
+def _intervals(t: np.ndarray) -> dict[str, float]:
+    if len(t) < 3:
+        return {}
+    dt = np.diff(t)
+    return {'count': float(len(t)), 'mean': float(dt.mean()), 'p50': float(np.median(dt)),
+            'p99': float(np.percentile(dt, 99)), 'max': float(dt.max()),
+            'std': float(dt.std()), 'rate_hz': float(1.0 / dt.mean()) if dt.mean() > 0 else 0.0}

@@ -1,0 +1,132 @@
+"""
+Shared fixtures of the printed-closed-form tests (one test module per catalog system).
+
+The reference closed forms themselves are typed from the dissertation (with the corrections of
+../shared/notes/errata.md) inside each test module; this file only provides the machinery to
+derive each system once per session and to evaluate the derived sympy objects numerically.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+import functools
+from typing import Any
+
+import numpy as np
+import pytest
+import sympy as sp
+
+#: Random shapes per comparison (the issue asks for 50).
+N_SHAPES = 50
+#: Relative error bound of every numeric comparison with a printed form.
+REL_TOL = 1e-10
+
+
+@functools.lru_cache(maxsize=None)
+def _reduced(system_id: str) -> Any:
+    from gait_planner.catalog import get_description
+    from gait_planner.reduction import reduce
+    return reduce(get_description(system_id))
+
+
+@functools.lru_cache(maxsize=None)
+def _compiled(system_id: str, params: tuple[tuple[str, float], ...] | None,
+              parameter_set: str | None) -> Any:
+    from gait_planner.model import load_model
+    return load_model(system_id, dict(params) if params is not None else None,
+                      parameter_set=parameter_set)
+
+
+class SymbolicEvaluator:
+    """Evaluate sympy expressions in the base and parameter symbols of one system."""
+
+    def __init__(self, base: Sequence[sp.Symbol], parameters: Sequence[sp.Symbol]) -> None:
+        """Remember the argument symbols ``base + parameters``."""
+        self.base = tuple(base)
+        self.parameters = tuple(parameters)
+        self._cache: dict[int, tuple[Any, Callable[..., Any]]] = {}
+
+    def __call__(self, expr: Any, r: Sequence[float], params: dict[str, float]) -> np.ndarray:
+        """Return ``expr`` (scalar or Matrix) at shape ``r`` and parameter values ``params``."""
+        key = id(expr)
+        if key not in self._cache:
+            fn = sp.lambdify(self.base + self.parameters, expr, 'numpy')
+            self._cache[key] = (expr, fn)
+        fn = self._cache[key][1]
+        values = [params[p.name] for p in self.parameters]
+        return np.asarray(fn(*r, *values), dtype=float)
+
+
+def rel_error(actual: Any, expected: Any) -> float:
+    """Return max |actual - expected| / max |expected| (absolute if expected is all zero)."""
+    actual = np.asarray(actual, dtype=float)
+    expected = np.asarray(expected, dtype=float)
+    assert actual.shape == expected.shape, (actual.shape, expected.shape)
+    scale = float(np.max(np.abs(expected))) if expected.size else 0.0
+    err = float(np.max(np.abs(actual - expected))) if expected.size else 0.0
+    return err / scale if scale > 0 else err
+
+
+def parallel_error(u: Any, v: Any) -> float:
+    """Return the sine of the angle between two vectors (0 when parallel)."""
+    u = np.ravel(np.asarray(u, dtype=float))
+    v = np.ravel(np.asarray(v, dtype=float))
+    v_hat = v / np.linalg.norm(v)
+    return float(np.linalg.norm(u - (u @ v_hat) * v_hat) / np.linalg.norm(u))
+
+
+def random_shapes(rng: np.random.Generator, m: int, *, count: int = N_SHAPES,
+                  low: float = -np.pi, high: float = np.pi,
+                  keep: Callable[[np.ndarray], bool] | None = None) -> np.ndarray:
+    """Return ``count`` random shapes (rows) in ``[low, high]^m`` accepted by ``keep``."""
+    out: list[np.ndarray] = []
+    while len(out) < count:
+        r = rng.uniform(low, high, m)
+        if keep is None or keep(r):
+            out.append(r)
+    return np.array(out)
+
+
+@pytest.fixture(scope='session')
+def reduced() -> Callable[[str], Any]:
+    """Return ``reduced(system_id)``: the symbolic ReducedModel, derived once per session."""
+    return _reduced
+
+
+@pytest.fixture(scope='session')
+def compiled() -> Callable[..., Any]:
+    """Return ``compiled(system_id, params=None, parameter_set=None)`` (load_model, memoised)."""
+
+    def get(system_id: str, params: dict[str, float] | None = None,
+            parameter_set: str | None = None) -> Any:
+        key = tuple(sorted(params.items())) if params is not None else None
+        return _compiled(system_id, key, parameter_set)
+
+    return get
+
+
+@pytest.fixture(scope='session')
+def evaluator() -> Callable[[Any], SymbolicEvaluator]:
+    """Return ``evaluator(reduced_model)``: a SymbolicEvaluator of its base and parameters."""
+    cache: dict[int, SymbolicEvaluator] = {}
+
+    def get(model: Any) -> SymbolicEvaluator:
+        if id(model) not in cache:
+            cache[id(model)] = SymbolicEvaluator(model.base, model.parameters)
+        return cache[id(model)]
+
+    return get
+
+
+@pytest.fixture(scope='session')
+def tools() -> Any:
+    """Return the comparison helpers (rel_error, parallel_error, random_shapes, constants)."""
+
+    class Tools:
+        rel_error = staticmethod(rel_error)
+        parallel_error = staticmethod(parallel_error)
+        random_shapes = staticmethod(random_shapes)
+        N_SHAPES = N_SHAPES
+        REL_TOL = REL_TOL
+
+    return Tools

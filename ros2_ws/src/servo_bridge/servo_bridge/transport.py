@@ -340,6 +340,8 @@ class ControllerLink:
         self._controller = ''
         self._unanswered = 0
         self._connected = False
+        self._did_readback = False
+        self._did_errors = False
         self.events: list[tuple[float, str]] = []
 
     # --- control from the node (non-blocking) -------------------------------------------
@@ -453,15 +455,16 @@ class ControllerLink:
                     self._unanswered = 0
                 self._event('link up')
                 next_readback = now
+            self._did_readback = self._did_errors = False
             try:
                 self._cycle(now, next_readback, next_errors)
             except (TransportError, ProtocolError) as exc:
                 self._on_error(exc)
             now = self._clock()
-            if now >= next_readback:
+            if self._did_readback:
                 next_readback = max(next_readback + self.readback_period, now - 0.5 *
                                     self.readback_period)
-            if now >= next_errors:
+            if self._did_errors:
                 next_errors = now + self.errors_period
 
     def _on_error(self, exc: Exception) -> None:
@@ -499,6 +502,7 @@ class ControllerLink:
             self._watchdog_trips += 1
             self._do_hold(now, 'watchdog')
         if now >= next_readback:
+            self._did_readback = True
             rb = self.driver.readback(self.transport)
             with self._cond:
                 self._measured = rb
@@ -507,6 +511,7 @@ class ControllerLink:
                 del self._readback_times[:-100]
                 self._unanswered = 0
         if now >= next_errors:
+            self._did_errors = True
             crc = self.driver.poll_errors(self.transport)
             if crc:
                 with self._cond:

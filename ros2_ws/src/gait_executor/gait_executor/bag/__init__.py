@@ -12,7 +12,7 @@ from .info import format_info
 from .metadata import FileInfo, load_metadata, REQUIRED_KEYS, TopicInfo
 from .reader import BagMessage, BagReader
 from .recover import recover_bag, RecoverReport
-from .types import message_definition, suite_typestore
+from .types import default_message, message_definition, suite_typestore
 from .writer import BagWriter
 
 __all__ = [
@@ -24,6 +24,7 @@ __all__ = [
     'FileInfo',
     'RecoverReport',
     'TopicInfo',
+    'default_message',
     'format_info',
     'load_metadata',
     'message_definition',

@@ -38,7 +38,9 @@ from typing import Any
 
 import sympy as sp
 
+from gait_planner.cache import CODE_VERSION
 from gait_planner.errors import ModelError
+from gait_planner.parameters import resolve_parameters
 
 __all__ = [
     'CODE_VERSION',
@@ -52,9 +54,6 @@ __all__ = [
 
 #: Fiber groups a description may use.
 GROUP_NAMES: tuple[str, ...] = ('SE(2)', 'SO(2)', 'SO(3)')
-
-#: Version of the derivation code; part of every cache key (bump when results change).
-CODE_VERSION = 'gait_planner-mechanics-1'
 
 
 def symbol(name: str) -> sp.Symbol:
@@ -328,34 +327,9 @@ class SystemDescription:
         :raises ModelError: on an unknown set or parameter, a non-finite value or a
             non-positive value of a positive parameter.
         """
-        values = self.default_parameters()
-        layers: list[Mapping[str, float]] = []
-        if parameter_set is not None:
-            if parameter_set not in self.parameter_sets:
-                known = ', '.join(self.parameter_sets) or '(none)'
-                raise ModelError(f'parameter_set {parameter_set!r} is not defined for '
-                                 f'{self.id}; known: {known}.')
-            layers.append(self.parameter_sets[parameter_set])
-        if params:
-            layers.append(params)
-        by_name = {p.name: p for p in self.parameters}
-        for layer in layers:
-            for name, raw in layer.items():
-                if name not in by_name:
-                    known = ', '.join(by_name) or '(none)'
-                    raise ModelError(f'unknown parameter {name!r} for {self.id}; known: '
-                                     f'{known}.')
-                try:
-                    value = float(raw)
-                except (TypeError, ValueError) as exc:
-                    raise ModelError(f'parameter {name} must be a number, got {raw!r}.') \
-                        from exc
-                if not math.isfinite(value):
-                    raise ModelError(f'parameter {name} must be finite, got {raw!r}.')
-                if by_name[name].positive and value <= 0:
-                    raise ModelError(f'parameter {name} must be positive, got {raw!r}.')
-                values[name] = value
-        return values
+        return resolve_parameters(self.id, self.default_parameters(),
+                                  {p.name: p.positive for p in self.parameters},
+                                  self.parameter_sets, params, parameter_set)
 
     def fingerprint(self) -> str:
         """Return a sha256 hex digest of everything that determines the derivation."""

@@ -1,6 +1,7 @@
 """
-The reduction pipeline (Chapters 3-5): :func:`reduce` maps a description to a
-:class:`ReducedModel`.
+The reduction pipeline of Chapters 3-5.
+
+:func:`reduce` maps a description to a :class:`ReducedModel`.
 
 Modules: :mod:`.kinematics` (reduced mass matrix and constraints at g = e), :mod:`.core`
 (classification, connection, height functions), :mod:`.momentum` (momentum evolution and

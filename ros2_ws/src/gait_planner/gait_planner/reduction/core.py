@@ -64,13 +64,13 @@ class ReducedModel:
 
     description: SystemDescription
     system_type: str
-    l: int
+    l: int  # noqa: E741 (the thesis name of the fiber dimension)
     m: int
     k: int
     base: tuple[sp.Symbol, ...]
     parameters: tuple[sp.Symbol, ...]
     mass_matrix: sp.Matrix
-    I: sp.Matrix
+    I: sp.Matrix  # noqa: E741 (the thesis name of the locked inertia)
     IA: sp.Matrix
     m_matrix: sp.Matrix
     omega_xi: sp.Matrix
@@ -98,12 +98,12 @@ class ReducedModel:
 
     @property
     def A(self) -> sp.Matrix:
-        """Return the local (mixed) connection A (l, m), eqs. 4.7, 4.9, 4.11."""
+        """Return the local (mixed) connection, shape (l, m) (eqs. 4.7, 4.9, 4.11)."""
         return self.A_num / self.A_den
 
     @property
     def Gamma(self) -> sp.Matrix | None:
-        """Return Gamma (l, l-k) of eq. 4.7 in the description's normalisation, or None."""
+        """Return the momentum coefficient of eq. 4.7 (l, l-k), description's Omega, or None."""
         if self.Gamma_num is None:
             return None
         factor = self.momentum_factor if self.momentum_factor is not None else 1
@@ -204,7 +204,7 @@ def reduce(description: SystemDescription) -> ReducedModel:
     params = tuple(p.symbol for p in desc.parameters)
     symbols = desc.base + params
     M = reduced_mass_matrix(desc)
-    I, IA, mm = M[:lfib, :lfib], M[:lfib, lfib:], M[lfib:, lfib:]
+    I, IA, mm = M[:lfib, :lfib], M[:lfib, lfib:], M[lfib:, lfib:]  # noqa: E741
     w_xi, w_r = constraint_rows(desc)
     k = _generic_rank(w_xi, symbols)
     if w_xi.rows > k:
@@ -212,9 +212,10 @@ def reduce(description: SystemDescription) -> ReducedModel:
                          f'{k}; remove the redundant wheels.')
     system_type = _classify(desc, k, lfib, m)
     notes: list[str] = []
-    common = dict(description=desc, system_type=system_type, l=lfib, m=m, k=k, base=desc.base,
-                  parameters=params, mass_matrix=M, I=I, IA=IA, m_matrix=mm, omega_xi=w_xi,
-                  omega_r=w_r)
+    common: dict[str, object] = {
+        'description': desc, 'system_type': system_type, 'l': lfib, 'm': m, 'k': k,
+        'base': desc.base, 'parameters': params, 'mass_matrix': M, 'I': I, 'IA': IA,
+        'm_matrix': mm, 'omega_xi': w_xi, 'omega_r': w_r}
     if system_type == 'purely_mechanical':
         den = tidy(I.det(method='berkowitz'))
         num = (I.adjugate(method='berkowitz') * IA).applyfunc(tidy)

@@ -16,6 +16,7 @@ import sympy as sp
 
 from gait_planner.description import Body, SystemDescription, Wheel
 from gait_planner.errors import ModelError
+import contextlib
 
 __all__ = ['body_jacobians', 'constraint_rows', 'fiber_dim', 'reduced_mass_matrix', 'tidy']
 
@@ -27,18 +28,19 @@ def fiber_dim(group: str) -> int:
     return _FIBER_DIM[group]
 
 
-def tidy(expr: sp.Expr, *, budget: int = 400) -> sp.Expr:
+def tidy(expr: sp.Expr, *, budget: int = 150) -> sp.Expr:
     """
-    Return a cheaply simplified form of ``expr`` (expand, then trigsimp if small).
+    Return a cheaply simplified form of ``expr``: expand, then trigsimp, each if small.
 
-    ``simplify`` is avoided on purpose (cost); the compiled evaluators rely on CSE.
+    ``simplify`` is avoided on purpose (cost); large expressions are left as they are and
+    the compiled evaluators rely on common-subexpression elimination.
     """
+    if sp.count_ops(expr) > 4 * budget:
+        return expr
     expr = sp.expand(expr)
-    if expr.count_ops() <= budget:
-        try:
+    if sp.count_ops(expr) <= budget:
+        with contextlib.suppress(TypeError, ValueError, NotImplementedError, RecursionError):
             expr = sp.trigsimp(expr)
-        except (TypeError, ValueError, NotImplementedError, RecursionError):
-            pass
     return expr
 
 

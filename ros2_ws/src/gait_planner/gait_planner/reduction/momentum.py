@@ -77,12 +77,11 @@ def momentum_equation(model: ReducedModel) -> tuple[sp.Matrix, sp.Matrix, sp.Exp
     for j in range(m):
         dj = sp.diff(P, rd[j])
         for k in range(j, m):
-            val = sp.diff(dj, rd[k]) / 2 if k != j else sp.diff(dj, rd[k]) / 2
-            val = tidy(val, budget=200)
+            val = sp.diff(dj, rd[k]) / 2  # P holds 2 sigma_jk r_j r_k (j != k)
             sig_rr[j, k] = val / den
             sig_rr[k, j] = val / den
-    sig_rp = sp.Matrix([tidy(sp.diff(P, rd[j], p), budget=200) / den for j in range(m)])
-    sig_pp = tidy(sp.diff(P, p, 2) / 2, budget=200) / den
+    sig_rp = sp.Matrix([sp.diff(P, rd[j], p) / den for j in range(m)])
+    sig_pp = (sp.diff(P, p, 2) / 2) / den
     return sig_rr, sig_rp, sig_pp
 
 

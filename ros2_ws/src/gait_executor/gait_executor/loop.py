@@ -101,7 +101,7 @@ class FixedRateLoop:
             # The next deadline in the future; the ones already past are misses.
             after = self._clock()
             k_next = k + 1
-            due = int(math.floor((after - t0) / self.period))
+            due = math.floor((after - t0) / self.period)
             if due > k_next:
                 with self._lock:
                     self.misses += due - k_next

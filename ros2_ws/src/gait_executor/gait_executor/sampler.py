@@ -160,8 +160,9 @@ def _check_limits(i: int, p: TrajectoryPoint, names: Sequence[str],
             continue
         q = p.positions[j]
         slack = LIMIT_TOLERANCE * (1.0 + abs(q))
-        if lim.position_min is not None and q < lim.position_min - slack or \
-                lim.position_max is not None and q > lim.position_max + slack:
+        low = lim.position_min is not None and q < lim.position_min - slack
+        high = lim.position_max is not None and q > lim.position_max + slack
+        if low or high:
             return (f'point {i} joint {name!r}: position {q!r} outside the limits '
                     f'[{lim.position_min}, {lim.position_max}]')
         if p.velocities and lim.velocity is not None and _exceeds(p.velocities[j], lim.velocity):

@@ -1,0 +1,204 @@
+"""
+The mock bridge ``mock_bridge``: the digital twin of a robot, in place of the serial bridge.
+
+Subscribes ``/joint_commands`` (sensor_msgs/JointState, positions and velocities, matched by
+name); publishes ``/joint_states`` (simulated joints: first-order lag ``lag`` seconds, 0 =
+ideal, within the robot's limits) and ``/odom`` (nav_msgs/Odometry: the body pose integrated
+with the mechanics core from the simulated joint trajectory, momentum included, and the body
+velocity as the twist in the body frame ``base_link``). For SO(2) and SO(3) fibers the pose is
+an orientation (position zero). The physics is in :mod:`servo_bridge.twin`; this node only
+converts messages and keeps time.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from typing import Any
+
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from servo_bridge.twin import DigitalTwin, JointMap, TwinError, TwinState
+
+__all__ = ['MockBridgeNode', 'fiber_quaternion', 'main']
+
+
+def fiber_quaternion(group: str, pose: Any) -> tuple[float, float, float, float]:
+    """
+    Return the orientation quaternion (x, y, z, w) of a fiber pose.
+
+    SE(2) (x, y, theta) and SO(2) (theta): a rotation by theta about z. SO(3)
+    (alpha, beta, gamma) with L_g = Rz(gamma) Ry(beta) Rx(alpha) (errata): that rotation.
+    """
+    if group in ('SE(2)', 'SO(2)'):
+        th = float(pose[-1])
+        return 0.0, 0.0, math.sin(th / 2), math.cos(th / 2)
+    alpha, beta, gamma = (float(v) for v in pose)
+    cr, sr = math.cos(alpha / 2), math.sin(alpha / 2)
+    cp, sp = math.cos(beta / 2), math.sin(beta / 2)
+    cy, sy = math.cos(gamma / 2), math.sin(gamma / 2)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+
+
+class MockBridgeNode(Node):
+    """Digital twin of one robot configuration (node name ``mock_bridge``)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('mock_bridge', **kwargs)
+        self.declare_parameter('robot', '', ParameterDescriptor(
+            description='Robot configuration id (gait_bringup/config/robots/<robot>.yaml).',
+            read_only=True))
+        self.declare_parameter('lag', 0.0, ParameterDescriptor(
+            description='First-order actuator time constant (s); 0 = ideal joints.',
+            read_only=True,
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=10.0)]))
+        self.declare_parameter('substep', 0.001, ParameterDescriptor(
+            description='Integration step of the twin (s).', read_only=True,
+            floating_point_range=[FloatingPointRange(from_value=1e-5, to_value=0.05)]))
+        self.declare_parameter('idle_rate_hz', 20.0, ParameterDescriptor(
+            description='Rate at which the twin advances and publishes when no commands '
+                        'arrive (the body may still coast).', read_only=True,
+            floating_point_range=[FloatingPointRange(from_value=1.0, to_value=1000.0)]))
+        self.declare_parameter('odom_frame', 'odom', ParameterDescriptor(read_only=True))
+        self.declare_parameter('base_frame', 'base_link', ParameterDescriptor(read_only=True))
+        robot = str(self.get_parameter('robot').value)
+        if not robot:
+            raise SystemExit('mock_bridge: parameter robot is required '
+                             '(--ros-args -p robot:=sim_vi_snakeboard)')
+        from gait_bringup.robot_config import load_robot  # runtime-only dependency
+        from gait_planner.model import load_model
+
+        self.config = load_robot(robot)
+        model = load_model(self.config.system, params=dict(self.config.parameters) or None,
+                           parameter_set=self.config.parameter_set)
+        self.group_name = model.group.name
+        joints = self.config.joints
+        joint_map = JointMap(
+            tuple(j.name for j in joints), tuple(j.gain for j in joints),
+            tuple(j.offset for j in joints),
+            tuple(j.limits.position_min for j in joints),
+            tuple(j.limits.position_max for j in joints),
+            tuple(j.limits.velocity for j in joints))
+        initial = [min(max(0.0, j.limits.position_min), j.limits.position_max) for j in joints]
+        self.twin = DigitalTwin(model, joint_map, lag=float(self.get_parameter('lag').value),
+                                substep=float(self.get_parameter('substep').value),
+                                initial_joints=initial)
+        self.fiber_coordinates = tuple(model.fiber_coordinates)
+        self._lock = threading.Lock()
+        self._last_command_wall = -math.inf
+        self._warned = False
+        self.joint_pub = self.create_publisher(JointState, '/joint_states', 10)
+        self.odom_pub = self.create_publisher(Odometry, '/odom', 10)
+        self.create_subscription(JointState, '/joint_commands', self.command_callback, 10)
+        period = 1.0 / float(self.get_parameter('idle_rate_hz').value)
+        self._idle_period = period
+        self.create_timer(period, self.idle_callback)
+        self.twin.advance(self._now())
+        self._publish(self.twin.state())
+        self.get_logger().info(
+            f'mock bridge for {robot} ({self.config.system}, {self.group_name}), lag '
+            f'{self.twin.lag:g} s')
+
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def command_callback(self, msg: JointState) -> None:
+        """Advance the twin to the command's stamp, take the command, publish."""
+        names = list(msg.name)
+        try:
+            index = [names.index(n) for n in self.twin.joints.names]
+        except ValueError:
+            if not self._warned:
+                self.get_logger().warning(
+                    f'ignoring /joint_commands naming {names}; expected '
+                    f'{list(self.twin.joints.names)}')
+                self._warned = True
+            return
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        if stamp <= 0.0:
+            stamp = self._now()
+        positions = [msg.position[i] for i in index]
+        velocities = [msg.velocity[i] for i in index] if len(msg.velocity) == len(names) \
+            else None
+        with self._lock:
+            try:
+                state = self.twin.command(stamp, positions, velocities)
+            except TwinError as exc:
+                self.get_logger().warning(f'bad command: {exc}',
+                                          throttle_duration_sec=1.0)
+                return
+            self._last_command_wall = self._now()
+        self._publish(state)
+
+    def idle_callback(self) -> None:
+        """Advance the twin (coasting) and publish when no commands arrive."""
+        now = self._now()
+        if now - self._last_command_wall < 2.0 * self._idle_period:
+            return
+        with self._lock:
+            state = self.twin.advance(now)
+        self._publish(state)
+
+    def _publish(self, state: TwinState) -> None:
+        sec = math.floor(state.time)
+        stamp = rclpy.time.Time(seconds=sec, nanoseconds=int((state.time - sec) * 1e9)).to_msg()
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = list(self.twin.joints.names)
+        js.position = [float(v) for v in state.joint_positions]
+        js.velocity = [float(v) for v in state.joint_velocities]
+        self.joint_pub.publish(js)
+        odom = Odometry()
+        odom.header.stamp = stamp
+        odom.header.frame_id = str(self.get_parameter('odom_frame').value)
+        odom.child_frame_id = str(self.get_parameter('base_frame').value)
+        pose, xi = state.pose, state.body_velocity
+        if not (all(math.isfinite(v) for v in pose) and all(math.isfinite(v) for v in xi)):
+            self.get_logger().error('the twin reached a singular shape (non-finite motion)',
+                                    throttle_duration_sec=1.0)
+            return
+        if self.group_name == 'SE(2)':
+            odom.pose.pose.position.x = float(pose[0])
+            odom.pose.pose.position.y = float(pose[1])
+            odom.twist.twist.linear.x = float(xi[0])
+            odom.twist.twist.linear.y = float(xi[1])
+            odom.twist.twist.angular.z = float(xi[2])
+        elif self.group_name == 'SO(2)':
+            odom.twist.twist.angular.z = float(xi[0])
+        else:
+            odom.twist.twist.angular.x = float(xi[0])
+            odom.twist.twist.angular.y = float(xi[1])
+            odom.twist.twist.angular.z = float(xi[2])
+        q = fiber_quaternion(self.group_name, pose)
+        (odom.pose.pose.orientation.x, odom.pose.pose.orientation.y,
+         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w) = q
+        self.odom_pub.publish(odom)
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the mock bridge until Ctrl-C or SIGTERM."""
+    rclpy.init(args=args)
+    try:
+        node = MockBridgeNode()
+    except BaseException:
+        rclpy.try_shutdown()
+        raise
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

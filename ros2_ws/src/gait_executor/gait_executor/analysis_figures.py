@@ -98,6 +98,24 @@ def write_figures(result: AnalysisResult, series: Series, out: Path | str) -> li
             _draw_body(ax, se2_relative(origin, pose), size, 'tab:orange')
     if len(predicted):
         _draw_body(ax, predicted[-1], size, 'tab:blue')
+    if result.cycles and len(measured) and all(len(c.predicted) == len(result.fiber_coordinates)
+                                               for c in result.cycles):
+        # Predicted poses at the cycle ends, chained from the measured start of cycle 1.
+        t0 = result.cycles[0].t_start
+        pose = se2_relative(series.odom[0], [np.interp(t0, series.odom_t, series.odom[:, i])
+                                             for i in range(3)])
+        chain = [pose]
+        for cycle in result.cycles:
+            step = dict(zip(result.fiber_coordinates, cycle.predicted, strict=False))
+            d = np.array([step.get('x', 0.0), step.get('y', 0.0), step.get('theta', 0.0)])
+            c, s_ = math.cos(pose[2]), math.sin(pose[2])
+            pose = pose + np.array([c * d[0] - s_ * d[1], s_ * d[0] + c * d[1], d[2]])
+            chain.append(pose)
+        chain_a = np.array(chain)
+        ax.plot(chain_a[:, 0], chain_a[:, 1], 'o:', color='tab:blue', ms=4,
+                label='predicted cycle ends')
+        for p in chain_a[1:]:
+            _draw_body(ax, p, size, 'tab:blue')
     ax.set_aspect('equal', adjustable='datalim')
     ax.set_xlabel('x (start body frame)')
     ax.set_ylabel('y (start body frame)')

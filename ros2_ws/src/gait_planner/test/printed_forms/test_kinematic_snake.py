@@ -194,19 +194,24 @@ def test_height_function_claims(compiled) -> None:
     model = compiled(SYSTEM)
     g = np.linspace(-3.0, 3.0, 61)
     r = np.stack(np.meshgrid(g, g))
-    ok = ~model.is_singular(r) & (np.abs(np.sin((r[0] + r[1]) / 2)) > 0.05) \
+    ok = (np.abs(np.sin((r[0] + r[1]) / 2)) > 0.05) \
         & (np.abs(np.cos(r[0] / 2) * np.cos(r[1] / 2)) > 0.05)
-    F = model.height(r)
+    F = model.height(r, on_singular='nan')
+    assert not np.any(np.isnan(F[0][ok]))
     assert np.all(F[0][ok] > 0)
     rng = np.random.default_rng(7214)
-    pts = rng.uniform(-2.5, 2.5, (2, 50))
-    keep = np.abs(np.sin(pts[0] + pts[1]) + np.sin(pts[0]) + np.sin(pts[1])) > 0.2
-    pts = pts[:, keep]
+    pts = rng.uniform(-2.5, 2.5, (2, 200))
+
+    def regular(x):
+        return (np.abs(np.sin((x[0] + x[1]) / 2)) > 0.1) \
+            & (np.abs(np.cos(x[0] / 2) * np.cos(x[1] / 2)) > 0.1)
+
+    pts = pts[:, regular(pts)][:, :50]
     F0 = model.height(pts)
     for k in (0.0, 0.7, -1.1):
         mirrored = np.stack([pts[1] - k, pts[0] + k])
-        sel = ~model.is_singular(mirrored)
-        np.testing.assert_allclose(model.height(mirrored)[0][sel], F0[0][sel], rtol=1e-10)
+        sel = regular(mirrored)
+        np.testing.assert_allclose(model.height(mirrored[:, sel])[0], F0[0][sel], rtol=1e-10)
     np.testing.assert_allclose(model.height(pts[::-1])[2], -F0[2], rtol=1e-10)
     np.testing.assert_allclose(model.height(-pts[::-1])[2], F0[2], rtol=1e-10)
     diag = np.array([[0.3, 1.2, -0.8], [0.3, 1.2, -0.8]])

@@ -25,6 +25,13 @@ activate_suite() {
     source "$WS/install/setup.bash"
   fi
   set -u
+  # ament_python installs console scripts to install/<pkg>/lib/<pkg> (where `ros2 run` looks);
+  # put them on PATH so that gaitctl and gaitplan are plain commands.
+  local pkg
+  for pkg in gait_planner gait_executor servo_bridge gait_bringup; do
+    PATH="$WS/install/$pkg/lib/$pkg:$PATH"
+  done
+  export PATH
   # The ROS wheels keep their shared libraries inside the venv.
   export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH:-$VENV}"
   export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"

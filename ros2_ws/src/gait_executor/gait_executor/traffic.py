@@ -70,6 +70,7 @@ def main(argv: list[str] | None = None) -> int:
             while probe.get_subscription_count() < args.wait_subscribers \
                     and time.monotonic() < end:
                 time.sleep(0.05)
+        print('traffic: started', flush=True)
         sent = publish_traffic(node, rate=args.rate, topics=args.topics,
                                duration=args.duration, prefix=args.prefix)
         print(f'traffic: published {sent} messages on each of {args.topics} topic(s)',

@@ -10,10 +10,11 @@ Gait evaluation: geometric and dynamic phase, scaled momentum, gait classes (Cha
   found (on the x-monotone pieces of the curve), the winding number is piecewise constant
   between consecutive crossings, and F is integrated with Gauss-Legendre on each interval with
   w != 0 (so F is never evaluated outside the enclosed regions). The outer integral over r1 is
-  split at the abscissae of the turning points and uses the substitution
-  r1 = a + (b - a)(1 - cos u)/2, which removes the square-root behaviour of the crossings at
-  the turning points. For m = 3 it integrates the 2-form over the cone surface from the cycle
-  mean to the curve.
+  split at the abscissae of the turning points and uses tanh-sinh (double exponential)
+  quadrature, which converges fast despite the algebraic endpoint behaviour of the crossings
+  at the turning points (a square root at an ordinary turning point, a higher root at a flat
+  one such as the superellipse of erratum 8). For m = 3 it integrates the 2-form over the
+  cone surface from the cycle mean to the curve.
 - :func:`momentum_along`: rho(t) from rho_dot = r_dot^T Sigma r_dot, rho(0) = rho0
   (eq. 5.8); :func:`dynamic_phase`: I_DYN = integral of Gamma_bar rho dt (eq. 6.3).
 - :func:`classify`: the gait classes of Sections 6.3-6.4 with stated tolerances.
@@ -22,6 +23,7 @@ Gait evaluation: geometric and dynamic phase, scaled momentum, gait classes (Cha
 from __future__ import annotations
 
 from dataclasses import dataclass
+import itertools
 import math
 from typing import Any
 
@@ -29,7 +31,6 @@ import numpy as np
 
 from gait_planner.errors import GaitError
 from gait_planner.gaits.base import Gait
-import itertools
 
 __all__ = [
     'KINEMATIC_RTOL',
@@ -117,13 +118,11 @@ def _monotone_pieces(gait: Gait, samples: int = 400) -> list[tuple[float, float]
             continue  # x constant on this piece (a vertical edge): no crossings
         cuts = [lo]
         sgn = np.sign(np.where(np.abs(xd) < 1e-14 * scale, 0.0, xd))
-        for k in range(1, samples):
-            if sgn[k] == 0.0 and sgn[k - 1] != 0.0 and sgn[k + 1] != 0.0 \
-                    and sgn[k - 1] != sgn[k + 1]:
-                cuts.append(float(ts[k]))
-            elif sgn[k] * sgn[k + 1] < 0:
-                cuts.append(float(brentq(lambda s: float(gait.r_dot(s)[0]), ts[k], ts[k + 1],
-                                         xtol=1e-15, rtol=4.5e-16)))
+        nz = np.flatnonzero(sgn)
+        for i, j in itertools.pairwise(nz):
+            if sgn[i] != sgn[j]:
+                cuts.append(float(brentq(lambda s: float(gait.r_dot(s)[0]), ts[i], ts[j],
+                                         xtol=1e-15, rtol=1e-15)))
         cuts.append(hi)
         for c0, c1 in itertools.pairwise(cuts):
             if c1 - c0 > 1e-13:
@@ -154,6 +153,17 @@ def _invert_x(gait: Gait, t0: float, t1: float, x: np.ndarray) -> np.ndarray:
     return t
 
 
+def _tanh_sinh(levels: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return tanh-sinh nodes/weights on (-1, 1) with step 3/levels (|k h| <= 3.2)."""
+    h = 3.0 / levels
+    k = np.arange(-int(3.2 / h), int(3.2 / h) + 1)
+    s = 0.5 * math.pi * np.sinh(k * h)
+    x = np.tanh(s)
+    w = h * 0.5 * math.pi * np.cosh(k * h) / np.cosh(s) ** 2
+    keep = np.abs(x) < 1.0
+    return x[keep], w[keep]
+
+
 def _area_2d(model: Any, gait: Gait, order_x: int, order_y: int) -> np.ndarray:
     pieces = _monotone_pieces(gait)
     if not pieces:
@@ -162,16 +172,14 @@ def _area_2d(model: Any, gait: Gait, order_x: int, order_y: int) -> np.ndarray:
     xs = np.unique(np.round(ends.ravel(), 14))
     lo_x, hi_x = np.min(ends, axis=1), np.max(ends, axis=1)
     signs = np.sign(ends[:, 1] - ends[:, 0])
-    u, wu = np.polynomial.legendre.leggauss(order_x)
-    u = 0.5 * math.pi * (u + 1.0)
-    wu = 0.5 * math.pi * wu
+    u, wu = _tanh_sinh(order_x)
     gy, wy = np.polynomial.legendre.leggauss(order_y)
     total = np.zeros(int(model.l))
     for xa, xb in itertools.pairwise(xs):
         if xb - xa < 1e-13:
             continue
-        xn = xa + 0.5 * (xb - xa) * (1.0 - np.cos(u))
-        wx = wu * 0.5 * (xb - xa) * np.sin(u)
+        xn = 0.5 * (xa + xb) + 0.5 * (xb - xa) * u
+        wx = 0.5 * (xb - xa) * wu
         mid = 0.5 * (xa + xb)
         active = [k for k in range(len(pieces)) if lo_x[k] < mid < hi_x[k]]
         if len(active) < 2:

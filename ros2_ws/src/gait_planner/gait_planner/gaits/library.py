@@ -70,6 +70,7 @@ class GaitSpec:
     :param errata: errata.md items followed.
     :param gait: the gait.
     :param expected: 'holds', or the erratum that says why the printed claim fails.
+    :param parameter_set: the model parameter set the gait is meant for (None = defaults).
     """
 
     system_id: str
@@ -81,6 +82,7 @@ class GaitSpec:
     errata: tuple[str, ...]
     gait: Gait
     expected: str = 'holds'
+    parameter_set: str | None = None
 
 
 def _expr(name: str, e: tuple[str, ...], description: str) -> ExpressionGait:

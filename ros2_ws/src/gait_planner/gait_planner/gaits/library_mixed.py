@@ -99,7 +99,11 @@ def _snakeboard() -> list[GaitSpec]:
                  Claim('y', 0, (), 0.0, 'net', 'kinodynamic',
                        text='I_GEO and I_DYN zero along xi2, y motion by non-commutativity'),
                  'Table 7.10 row 2, Figs. 7.28-7.29', False, ('10',),
-                 _expr('KD_phi2', ('pi/4*sin(2*t)', 'pi/3*sin(3*t)'), 'Lissajous 2:3')),
+                 _expr('KD_phi2', ('pi/4*sin(2*t)', 'pi/3*sin(3*t)'), 'Lissajous 2:3'),
+                 expected='fails (class only): I_GEO vanishes in every direction by the '
+                          'symmetries t -> -t and t -> pi - t of this curve (F1 even, F3 odd '
+                          'in a1), so it is purely dynamic by Section 6.3; the y motion '
+                          'holds'),
         GaitSpec(sid, 'KD_phi3', 'figure-eight across a1 = 0',
                  Claim('theta', 0, (), 0.0, 'net', 'kinodynamic',
                        text='rotates the board'),

@@ -20,7 +20,7 @@ __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 COMMAND_MODULES: tuple[str, ...] = ('systems', 'inspect', 'gaits', 'simulate', 'plot', 'figures')
 
 #: Options whose value may start with '-' (a negative number), e.g. ``--at -0.5,1``.
-_VALUE_OPTIONS = ('--at',)
+_VALUE_OPTIONS = ('--at', '--expr', '--offset', '--phase')
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -139,7 +139,7 @@ def test_topics_remap_start_and_clock(bag: tuple[Path, list[int]], rclpy_context
     clock = [m.clock.sec * 1_000_000_000 + m.clock.nanosec for _, m in received['/clock']]
     assert len(clock) >= 20  # 50 Hz over about 1 s
     assert clock == sorted(clock)
-    assert T0 + 1_000_000_000 <= clock[0] and clock[-1] <= T0 + 2_100_000_000
+    assert clock[0] >= T0 + 1_000_000_000 and clock[-1] <= T0 + 2_100_000_000
 
 
 def test_bad_arguments_are_reported(bag: tuple[Path, list[int]], tmp_path: Path) -> None:

@@ -13,6 +13,7 @@ custom_data.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+import contextlib
 from dataclasses import dataclass, field
 import datetime
 import importlib
@@ -36,8 +37,8 @@ from .bag.writer import BagWriter
 
 __all__ = [
     'DEFAULT_TOPICS',
-    'Recorder',
     'RecordResult',
+    'Recorder',
     'RecorderSettings',
     'default_bag_name',
     'import_message_class',
@@ -277,10 +278,8 @@ class Recorder:
         if not self._closed:
             self._closed = True
             for timer in (self._discovery_timer, self._tick_timer):
-                try:
+                with contextlib.suppress(Exception):  # the context may be shut down
                     timer.cancel()
-                except Exception:  # noqa: BLE001 (the context may be shut down already)
-                    pass
             with self._lock:
                 if self.writer.failed is None:
                     self.writer.close()

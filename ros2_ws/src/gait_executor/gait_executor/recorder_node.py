@@ -32,8 +32,9 @@ __all__ = ['RecorderNode', 'load_context_file', 'main']
 
 def load_context_file(path: Path | str) -> dict[str, str]:
     """
-    Return the string-to-string mapping of a YAML context file (values that are not strings
-    are dumped as YAML).
+    Return the string-to-string mapping of a YAML context file.
+
+    Values that are not strings are dumped as YAML text.
 
     :raises BagError: When the file cannot be read or is not a mapping.
     """

@@ -12,11 +12,12 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from typing import Any
 
 __all__ = ['main', 'publish_traffic']
 
 
-def publish_traffic(node, *, rate: float, topics: int, duration: float,  # noqa: ANN001
+def publish_traffic(node: Any, *, rate: float, topics: int, duration: float,
                     joints: int = 6, prefix: str = '/traffic_') -> int:
     """
     Publish ``sensor_msgs/JointState`` on ``topics`` topics at ``rate`` Hz for ``duration`` s.

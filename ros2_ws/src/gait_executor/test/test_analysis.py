@@ -33,7 +33,7 @@ def compose(g: tuple[float, float, float], h: tuple[float, float, float]
 
 
 def partial(d: tuple[float, float, float], s: float) -> tuple[float, float, float]:
-    """A wiggly path from the identity (s = 0) to ``d`` (s = 1)."""
+    """Return a point of a wiggly path from the identity (s = 0) to ``d`` (s = 1)."""
     return (d[0] * s + 0.05 * math.sin(2 * math.pi * s), d[1] * s, d[2] * s)
 
 

@@ -33,11 +33,11 @@ def small_bag(path: Path, n: int = 100) -> None:
 
 def test_directory_that_is_not_a_bag(tmp_path: Path) -> None:
     (tmp_path / 'notes.txt').write_text('hello')
-    with pytest.raises(BagError, match='is not a rosbag2 bag: it has no metadata.yaml'):
+    with pytest.raises(BagError, match=r'is not a rosbag2 bag: it has no metadata\.yaml'):
         BagReader(tmp_path)
     with pytest.raises(BagError, match='not a directory'):
         format_info(tmp_path / 'notes.txt')
-    with pytest.raises(BagError, match='holds no .mcap file'):
+    with pytest.raises(BagError, match=r'holds no \.mcap file'):
         recover_bag(tmp_path)
 
 

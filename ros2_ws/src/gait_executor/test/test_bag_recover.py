@@ -104,7 +104,7 @@ def test_recover_without_metadata(tmp_path: Path) -> None:
     bag_dir = tmp_path / 'bag'
     record_without_close(bag_dir, 600, custom_data={'gait_suite/software': 'y'})
     (bag_dir / 'metadata.yaml').unlink()
-    with pytest.raises(BagError, match='no metadata.yaml'):
+    with pytest.raises(BagError, match=r'no metadata\.yaml'):
         read_ks(bag_dir)
     recover_bag(bag_dir)
     ks = read_ks(bag_dir)

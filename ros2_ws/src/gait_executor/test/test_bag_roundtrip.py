@@ -46,8 +46,8 @@ def sample_messages(k: int) -> dict[str, tuple[str, object]]:
         np.array([0.0, 1.0]), np.array([], float), np.array([], float), np.array([], float),
         T['builtin_interfaces/msg/Duration'](k, 0))
     traj = T['trajectory_msgs/msg/JointTrajectory'](header(k), ['a1', 'a2'], [point])
-    path = T['nav_msgs/msg/Path'](header(k), [T['geometry_msgs/msg/PoseStamped'](header(k),
-                                                                                  pose)])
+    stamped = T['geometry_msgs/msg/PoseStamped'](header(k), pose)
+    path = T['nav_msgs/msg/Path'](header(k), [stamped])
     state = default_message('gait_interfaces/msg/ExecutorState', header=header(k), mode=1,
                             mode_name='running', trajectory_id=f'traj-{k}', progress=k / 10,
                             rate_hz=200.0, ticks=k, lateness_p50=1e-4)
@@ -70,9 +70,10 @@ def sample_messages(k: int) -> dict[str, tuple[str, object]]:
     }
 
 
-QOS = {'/gait_planner/joint_trajectory': qos(QosReliability.RELIABLE,
-                                              QosDurability.TRANSIENT_LOCAL, 1),
-       '/joint_states': qos(QosReliability.BEST_EFFORT, QosDurability.VOLATILE, 10)}
+QOS = {
+    '/gait_planner/joint_trajectory': qos(QosReliability.RELIABLE,
+                                          QosDurability.TRANSIENT_LOCAL, 1),
+    '/joint_states': qos(QosReliability.BEST_EFFORT, QosDurability.VOLATILE, 10)}
 T0 = 1_700_000_000_000_000_000
 
 

@@ -18,7 +18,7 @@ __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitctl --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = ('run', 'list', 'plan', 'record', 'replay', 'bag', 'analyze',
-                                   'emulate')
+                                    'emulate')
 
 
 def build_parser() -> argparse.ArgumentParser:

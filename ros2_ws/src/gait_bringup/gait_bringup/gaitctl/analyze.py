@@ -48,7 +48,8 @@ def format_table(summary: dict[str, Any]) -> str:
     lines.append(f'{"net":>5}  {_vec(summary["predicted_net"]):<30} '
                  f'{_vec(summary["measured_net"]):<30} {_vec(summary["net_difference"])}')
     if summary['net_relative_error'] is not None:
-        lines.append(f'relative error of the net motion: {100 * summary["net_relative_error"]:.2f} %')
+        error = 100 * summary['net_relative_error']
+        lines.append(f'relative error of the net motion: {error:.2f} %')
     if summary['joints']:
         lines.append('joint tracking (measured - commanded): ' + '; '.join(
             f'{j["name"]} rms {j["rms"]:.4f} max {j["max"]:.4f}' for j in summary['joints']))

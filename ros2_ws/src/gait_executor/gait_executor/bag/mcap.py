@@ -15,6 +15,7 @@ rosbag2 MCAP storage plugin writes and reads them.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 import os
 from pathlib import Path
@@ -284,19 +285,15 @@ class McapFileWriter:
             raise BagError(f'closing bag file {str(self.path)!r} failed: {err}.') from err
         finally:
             self._closed = True
-            try:
+            with contextlib.suppress(OSError):
                 self._fh.close()
-            except OSError:
-                pass
 
     def abort(self) -> None:
         """Close the file handle without writing the summary (the file stays recoverable)."""
         if not self._closed:
             self._closed = True
-            try:
+            with contextlib.suppress(OSError):
                 self._fh.close()
-            except OSError:
-                pass
 
 
 @dataclass

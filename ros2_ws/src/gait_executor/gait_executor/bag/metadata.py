@@ -9,6 +9,7 @@ of mappings with lower-case enum names (``reliable``, ``transient_local``, ...).
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
+import contextlib
 from dataclasses import dataclass
 import os
 from pathlib import Path
@@ -146,10 +147,8 @@ def write_metadata(bag_dir: Path, content: Mapping[str, Any]) -> Path:
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except OSError as err:
-        try:
+        with contextlib.suppress(OSError):
             tmp.unlink()
-        except OSError:
-            pass
         raise BagError(f'writing {str(path)!r} failed: {err}; the previous metadata is kept.'
                        ) from err
     return path

@@ -102,7 +102,7 @@ class BagReader:
 
     @property
     def custom_data(self) -> dict[str, str]:
-        """Return the bag's custom_data (experiment context); empty when there is none."""
+        """Return the experiment context (the bag's custom_data); empty when there is none."""
         return dict(self.metadata.get('custom_data') or {})
 
     @property

@@ -12,7 +12,8 @@ Chunks are handed to the OS at least every ``chunk_duration`` seconds (see
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+import contextlib
 from pathlib import Path
 import time
 from types import TracebackType
@@ -25,7 +26,7 @@ from .mcap import McapChannel, McapFileWriter, McapSchema
 from .metadata import build_metadata, FileInfo, qos_to_yaml, TopicInfo, write_metadata
 from .types import message_definition, suite_typestore
 
-__all__ = ['BagWriter', 'CUSTOM_DATA_RECORD']
+__all__ = ['CUSTOM_DATA_RECORD', 'BagWriter']
 
 #: Name of the MCAP metadata record that carries the bag's custom_data in every file.
 CUSTOM_DATA_RECORD = 'gait_suite_custom_data'
@@ -180,7 +181,7 @@ class BagWriter:
         file.add_channel(channel)
 
     # -- writing ---------------------------------------------------------------------------
-    def _guard(self, func, *args) -> None:  # noqa: ANN001 (internal trampoline)
+    def _guard(self, func: Callable[..., object], *args: object) -> None:
         try:
             func(*args)
         except BagError as err:
@@ -196,10 +197,8 @@ class BagWriter:
         if self._file is not None:
             self._file.abort()
             self._file = None
-        try:
+        with contextlib.suppress(BagError):
             self._write_metadata()
-        except BagError:
-            pass
 
     def _new_file(self, timestamp: int) -> McapFileWriter:
         name = f'{self.path.name}_{len(self._files)}.mcap'

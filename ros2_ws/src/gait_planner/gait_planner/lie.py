@@ -382,28 +382,24 @@ class _SO3(LieGroup):
 
     def log(self, g: object) -> np.ndarray:
         R = self._to_matrix(g)
-        cos_t = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-        th = np.arccos(cos_t)
         v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
-                      R[..., 1, 0] - R[..., 0, 1]], -1)
+                      R[..., 1, 0] - R[..., 0, 1]], -1)          # 2 sin(th) n
+        cos_t = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
+        sin_t = np.linalg.norm(v, axis=-1) / 2.0
+        th = np.arctan2(sin_t, cos_t)
         small = th < 1e-6
-        near_pi = th > np.pi - 1e-4
-        sin_t = np.where(small | near_pi, 1.0, np.sin(th))
-        scale = np.where(small, 0.5 + th * th / 12.0, th / (2.0 * sin_t))
+        scale = np.where(small, 0.5 + th * th / 12.0, th / (2.0 * np.where(small, 1.0, sin_t)))
         out = scale[..., None] * v
+        near_pi = th > np.pi - 1e-3
         if np.any(near_pi):
-            # Axis from the symmetric part: R + I = 2 n n^T at theta = pi.
-            B = (R + np.eye(3)) / 2.0
-            diag = np.clip(np.diagonal(B, axis1=-2, axis2=-1), 0.0, None)
-            n = np.sqrt(diag)
-            k = np.argmax(diag, axis=-1)
-            sign_row = np.take_along_axis(B, k[..., None, None].repeat(3, -1), -2)[..., 0, :]
-            n = np.where(sign_row >= 0, n, -n)
-            n = n / np.linalg.norm(n, axis=-1, keepdims=True)
-            # Fix the global sign with the antisymmetric part (theta slightly below pi).
+            # Axis from the symmetric part: (R + R^T)/2 - cos(th) I = (1 - cos th) n n^T.
+            B = (R + np.swapaxes(R, -1, -2)) / 2.0 - cos_t[..., None, None] * np.eye(3)
+            k = np.argmax(np.diagonal(B, axis1=-2, axis2=-1), axis=-1)
+            col = np.take_along_axis(B, k[..., None, None].repeat(3, -2), -1)[..., 0]
+            n = col / np.linalg.norm(col, axis=-1, keepdims=True)
             s = np.sign(np.sum(n * v, axis=-1))
-            s = np.where(s == 0, 1.0, s)
-            out = np.where(near_pi[..., None], (th * s)[..., None] * n, out)
+            n = n * np.where(s == 0, 1.0, s)[..., None]
+            out = np.where(near_pi[..., None], th[..., None] * n, out)
         return out
 
     def lifted_action(self, q: object) -> np.ndarray:

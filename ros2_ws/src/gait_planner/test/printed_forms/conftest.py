@@ -22,14 +22,14 @@ N_SHAPES = 50
 REL_TOL = 1e-10
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _reduced(system_id: str) -> Any:
     from gait_planner.catalog import get_description
     from gait_planner.reduction import reduce
     return reduce(get_description(system_id))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _compiled(system_id: str, params: tuple[tuple[str, float], ...] | None,
               parameter_set: str | None) -> Any:
     from gait_planner.model import load_model
@@ -89,13 +89,13 @@ def random_shapes(rng: np.random.Generator, m: int, *, count: int = N_SHAPES,
 
 @pytest.fixture(scope='session')
 def reduced() -> Callable[[str], Any]:
-    """Return ``reduced(system_id)``: the symbolic ReducedModel, derived once per session."""
+    """Return a memoised reduce: the symbolic ReducedModel of a system id, once per session."""
     return _reduced
 
 
 @pytest.fixture(scope='session')
 def compiled() -> Callable[..., Any]:
-    """Return ``compiled(system_id, params=None, parameter_set=None)`` (load_model, memoised)."""
+    """Return a memoised load_model: ``get(system_id, params=None, parameter_set=None)``."""
 
     def get(system_id: str, params: dict[str, float] | None = None,
             parameter_set: str | None = None) -> Any:
@@ -107,7 +107,7 @@ def compiled() -> Callable[..., Any]:
 
 @pytest.fixture(scope='session')
 def evaluator() -> Callable[[Any], SymbolicEvaluator]:
-    """Return ``evaluator(reduced_model)``: a SymbolicEvaluator of its base and parameters."""
+    """Return a factory of SymbolicEvaluator objects, one per reduced model."""
     cache: dict[int, SymbolicEvaluator] = {}
 
     def get(model: Any) -> SymbolicEvaluator:

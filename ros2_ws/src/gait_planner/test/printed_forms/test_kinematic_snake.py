@@ -162,8 +162,10 @@ def test_convention_map(compiled, tools) -> None:
 
 def test_singular_sets(compiled) -> None:
     """
-    Singular set (erratum 9): a2 = -a1 in the standard convention; for L = R also a1 = pi and
-    a2 = pi (the unbounded set l3 of F3, mapped); regular elsewhere.
+    Check the singular set of erratum 9 in the standard convention.
+
+    It is a2 = -a1, and for L = R also a1 = pi and a2 = pi (the unbounded set l3 of F3,
+    mapped); the shapes are regular elsewhere.
     """
     model = compiled(SYSTEM)
     t = np.linspace(-2.5, 2.5, 11)
@@ -188,8 +190,10 @@ def test_printed_convention_singular_line(evaluator) -> None:
 
 def test_height_function_claims(compiled) -> None:
     """
-    Erratum 9, standard convention: F1 > 0 everywhere, even about every line a2 = a1 + k;
-    F3 odd about a2 = a1 (its zero line) and even about a2 = -a1.
+    Check the height-function claims of erratum 9 (standard convention).
+
+    F1 > 0 everywhere, even about every line a2 = a1 + k; F3 odd about a2 = a1 (its zero
+    line) and even about a2 = -a1.
     """
     model = compiled(SYSTEM)
     g = np.linspace(-3.0, 3.0, 61)

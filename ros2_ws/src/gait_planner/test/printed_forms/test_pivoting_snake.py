@@ -80,7 +80,7 @@ def test_straight_configuration(reduced) -> None:
     subs = {a1: 0, a2: np.pi}
     for body in rm.description.bodies:
         assert abs(float(body.position[1].subs(subs).subs(
-            {p: 1.0 for p in rm.parameters}))) < 1e-12
+            dict.fromkeys(rm.parameters, 1.0)))) < 1e-12
 
 
 def test_no_singular_shapes(compiled) -> None:

@@ -18,7 +18,7 @@ def printed_blocks(a1: float, a2: float, L: float, R: float) -> tuple[np.ndarray
     c1, c2, s1, s2 = cos(a1), cos(a2), sin(a1), sin(a2)
     cc = cos(2 * a1) + cos(2 * a2)
     ss = sin(2 * a1) + sin(2 * a2)
-    I = np.array([
+    I_lock = np.array([
         [2 * (L**2 + 2 * R**2), 2 * L * R * (c2 - c1), 2 * L * R * (s2 - s1)],
         [2 * L * R * (c2 - c1), 2 * (5 * L**2 + R**2) - R**2 * cc, -R**2 * ss],
         [2 * L * R * (s2 - s1), -R**2 * ss, 2 * (4 * L**2 + R**2) + R**2 * cc],
@@ -29,7 +29,7 @@ def printed_blocks(a1: float, a2: float, L: float, R: float) -> tuple[np.ndarray
         [-2 * L * R * s1, 2 * L * R * s2],
     ])
     m = np.array([[2 * R**2, 0.0], [0.0, 2 * R**2]])
-    return I, IA, m
+    return I_lock, IA, m
 
 
 def printed_f(a1: float, a2: float, L: float, R: float) -> tuple[float, ...]:
@@ -109,7 +109,7 @@ def test_mass_matrix_blocks(reduced, evaluator, tools) -> None:
     for r in tools.random_shapes(rng, 2):
         p = _params(rng)
         expected = printed_blocks(r[0], r[1], p['L'], p['R'])
-        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected):
+        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected, strict=True):
             worst = max(worst, tools.rel_error(2.0 * ev(blk, r, p), exp))
     assert worst < tools.REL_TOL
 

@@ -209,8 +209,10 @@ def test_gamma_functions(compiled, tools) -> None:
 
 def test_singular_shapes(compiled) -> None:
     """
-    Erratum 9: alpha1 = +-pi/2 (any alpha2) is singular; sin a1 = 0 is not (only the
-    normalisation of Omega is), and rho, Gamma_bar, Sigma stay finite there.
+    Erratum 9: alpha1 = +-pi/2 (any alpha2) is singular.
+
+    sin a1 = 0 is not (only the normalisation of Omega is), and rho, Gamma_bar, Sigma stay
+    finite there.
     """
     model = compiled(SYSTEM)
     a2 = np.linspace(-3.0, 3.0, 7)
@@ -221,3 +223,29 @@ def test_singular_shapes(compiled) -> None:
     assert not np.any(model.is_singular(regular))
     assert np.all(np.isfinite(model.Gamma_bar(regular)))
     assert np.all(np.isfinite(model.Sigma(regular)))
+
+
+def test_reconstruction(compiled, tools) -> None:
+    """
+    Compare xi and rho_dot for given (r, r_dot, p) against the printed forms (erratum 7).
+
+    With the thesis' p (eq. 7.17), rho = f p and xi = -A r_dot + Gamma p (eqs. 7.18-7.19);
+    rho_dot = c (J_r/2) r_dot^T [[0, cos], [cos, 0]] r_dot with c = f / sin a1 the constant.
+    """
+    model = compiled(SYSTEM)
+    rng = np.random.default_rng(7418)
+    r = _shapes(rng, tools).T
+    r_dot = rng.normal(size=r.shape)
+    p = rng.normal(size=r.shape[1])
+    f = model.integrating_factor(r)
+    xi = model.reconstruct(r, r_dot, f * p)
+    expected = np.stack([
+        -printed_A(a1, 1.0, 1.0, 0.5) @ rd + printed_Gamma(a1, 1.0, 1.0) * pk
+        for a1, rd, pk in zip(r[0], r_dot.T, p, strict=True)], axis=-1)
+    assert tools.rel_error(xi, expected) < tools.REL_TOL
+    c = f / sin(r[0])
+    np.testing.assert_allclose(c, c[0], rtol=1e-10)
+    rho_dot = model.rho_dot(r, r_dot)[0]
+    printed = np.array([rd @ printed_Sigma(a1, 0.5) @ rd
+                        for a1, rd in zip(r[0], r_dot.T, strict=True)])
+    assert tools.rel_error(rho_dot, c * printed) < tools.REL_TOL

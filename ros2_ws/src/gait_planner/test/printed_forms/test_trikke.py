@@ -17,12 +17,14 @@ SYSTEM = 'trikke'
 def printed_blocks(a, ML, JL, L, MR, JR, R) -> tuple[np.ndarray, ...]:
     """Return I, IA, m of eqs. 7.5-7.6."""
     c, s = cos(a), sin(a)
-    I = np.array([[ML + MR, 0.0, -(R * s * MR)], [0.0, ML + MR, (L + R * c) * MR],
-                  [-(R * s * MR), (L + R * c) * MR,
-                   JL + JR + L**2 * MR + R**2 * MR + 2 * L * R * c * MR]])
+    I_lock = np.array([
+        [ML + MR, 0.0, -(R * s * MR)],
+        [0.0, ML + MR, (L + R * c) * MR],
+        [-(R * s * MR), (L + R * c) * MR, JL + JR + L**2 * MR + R**2 * MR + 2 * L * R * c * MR],
+    ])
     IA = np.array([[-(R * s * MR)], [R * c * MR], [JR + R**2 * MR + L * R * c * MR]])
     m = np.array([[JR + R**2 * MR]])
-    return I, IA, m
+    return I_lock, IA, m
 
 
 def printed_constraints(a, L, R) -> tuple[np.ndarray, np.ndarray]:
@@ -87,8 +89,8 @@ def printed_Sigma(a, lM, lJ, lL, corrected: bool = True):
 
 def printed_Gamma_bar(a, lM, lJ, lL) -> np.ndarray:
     """Return Gamma_bar = (sqrt(D_a)/sin a1) Gamma, with erratum 2."""
-    return np.array([2 * (1 + lL * cos(a)), 0.0 * a, 2 * sin(a)]) / sqrt(printed_Da(a, lM, lJ,
-                                                                                  lL))
+    Da = printed_Da(a, lM, lJ, lL)
+    return np.array([2 * (1 + lL * cos(a)), 0.0 * a, 2 * sin(a)]) / sqrt(Da)
 
 
 def printed_Delta(lM, lJ, lL):
@@ -105,7 +107,7 @@ def erratum_abc(lM, lJ, lL) -> tuple[float, float, float]:
 
 def _general_params(rng: np.random.Generator) -> dict[str, float]:
     v = rng.uniform(0.3, 3.0, 6)
-    return dict(zip(('M_L', 'J_L', 'L', 'M_R', 'J_R', 'R'), map(float, v)))
+    return dict(zip(('M_L', 'J_L', 'L', 'M_R', 'J_R', 'R'), map(float, v), strict=True))
 
 
 def _lambda_params(rng: np.random.Generator) -> dict[str, float]:
@@ -138,7 +140,7 @@ def test_mass_matrix_blocks(reduced, evaluator, tools) -> None:
     for r in tools.random_shapes(rng, 1):
         p = _general_params(rng)
         expected = printed_blocks(r[0], *p.values())
-        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected):
+        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected, strict=True):
             worst = max(worst, tools.rel_error(ev(blk, r, p), exp))
     assert worst < tools.REL_TOL
 
@@ -223,7 +225,7 @@ def test_momentum_equation(reduced, evaluator, tools) -> None:
 
 def test_integrating_factor_and_scaled_momentum(reduced, evaluator, tools) -> None:
     """
-    h = sin a1/sqrt(D_a), eq. 7.12 and Gamma_bar, up to the free constant of f.
+    Check h = sin a1/sqrt(D_a), eq. 7.12 and Gamma_bar, up to the free constant of f.
 
     Erratum 3: (7.12) has one numerator (the printed first line's trailing '+ lambda_L' is a
     line-break artefact); erratum 2: Gamma_bar = (2(1 + lambda_L cos a1), 0, 2 sin a1)/sqrt(D_a).
@@ -285,8 +287,10 @@ def test_discriminant(reduced, evaluator, tools) -> None:
 
 def test_gamma_functions(compiled) -> None:
     """
-    Section 7.3 (with erratum 2): G1 even about 0 with zeros at +-2pi/3, G3 odd with zeros at
-    k pi, G2 = 0; the height functions vanish (m = 1).
+    Check the gamma-function claims of Section 7.3 (with erratum 2).
+
+    G1 is even about 0 with zeros at +-2pi/3, G3 odd with zeros at k pi, G2 = 0; the height
+    functions vanish (m = 1).
     """
     model = compiled(SYSTEM)
     a = np.linspace(-2.8, 2.8, 57)
@@ -305,8 +309,9 @@ def test_gamma_functions(compiled) -> None:
 
 def test_singular_shapes(compiled) -> None:
     """
-    Erratum 6: no singular shapes for lambda_L = 2 (also not at sin a1 = 0, where only the
-    normalisation of Omega is singular); with L = R the shape a1 = pi is singular.
+    Erratum 6: no singular shapes for lambda_L = 2; with L = R, a1 = pi is singular.
+
+    Not even at sin a1 = 0, where only the normalisation of Omega is singular.
     """
     model = compiled(SYSTEM)
     a = np.concatenate([np.linspace(-np.pi, np.pi, 73), [0.0, np.pi, -np.pi]])
@@ -316,3 +321,26 @@ def test_singular_shapes(compiled) -> None:
     equal = compiled(SYSTEM, {'L': 1.0})
     assert np.all(equal.is_singular(np.array([[np.pi, -np.pi]])))
     assert not np.any(equal.is_singular(np.array([[0.0, 1.0, 2.0, -2.5]])))
+
+
+def test_reconstruction(compiled, tools) -> None:
+    """
+    Compare xi and rho_dot for given (r, r_dot, p) against the printed forms (errata 2 and 3).
+
+    With the thesis' p (Omega of eq. 7.8), rho = f p and xi = -A r_dot + Gamma p (eqs.
+    7.9-7.10); rho_dot = c Sigma_printed a1_dot^2 with c = f/h the free constant.
+    """
+    model = compiled(SYSTEM)
+    lams = (1 / 3, 3.0, 2.0)
+    rng = np.random.default_rng(7318)
+    a = _shapes(rng, tools)[:, 0]
+    a_dot = rng.normal(size=a.size)
+    p = rng.normal(size=a.size)
+    f = model.integrating_factor(a[None, :])
+    xi = model.reconstruct(a[None, :], a_dot[None, :], f * p)
+    expected = -printed_A(a, *lams) * a_dot + printed_Gamma(a, *lams) * p
+    assert tools.rel_error(xi, expected) < tools.REL_TOL
+    c = f / printed_h(a, *lams)
+    np.testing.assert_allclose(c, c[0], rtol=1e-10)
+    rho_dot = model.rho_dot(a[None, :], a_dot[None, :])[0]
+    assert tools.rel_error(rho_dot, c * printed_Sigma(a, *lams) * a_dot**2) < tools.REL_TOL

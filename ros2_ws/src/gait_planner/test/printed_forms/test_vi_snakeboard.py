@@ -17,11 +17,14 @@ SYSTEM = 'vi_snakeboard'
 def printed_blocks(a1, a2, m, L, R) -> tuple[np.ndarray, ...]:
     """Return I, IA, m of Section 7.4.2 in erratum 13's reading."""
     c1, c2, s1, s2 = cos(a1), cos(a2), sin(a1), sin(a2)
-    I = m * R * np.array([[2 / R, 0.0, -s1 + s2], [0.0, 2 / R, c1 - c2],
-                          [-s1 + s2, c1 - c2, 2 * ((L**2 + 2 * R**2) / R + L * (c1 + c2))]])
+    I_lock = m * R * np.array([
+        [2 / R, 0.0, -s1 + s2],
+        [0.0, 2 / R, c1 - c2],
+        [-s1 + s2, c1 - c2, 2 * ((L**2 + 2 * R**2) / R + L * (c1 + c2))],
+    ])
     IA = m * R * np.array([[-s1, s2], [c1, -c2], [2 * R + L * c1, 2 * R + L * c2]])
     mm = np.array([[2 * m * R**2, 0.0], [0.0, 2 * m * R**2]])
-    return I, IA, mm
+    return I_lock, IA, mm
 
 
 def printed_constraints(a1, a2, L, R) -> tuple[np.ndarray, np.ndarray]:
@@ -95,8 +98,8 @@ def printed_Sigma_bar(a1, a2, L, R, corrected: bool = True) -> np.ndarray:
 
 def printed_Sigma(a1, a2, m, L, R, corrected: bool = True) -> np.ndarray:
     """Return Sigma of (7.25): 2 m R / D_a^(3/2) Sigma_bar (D_s = D_a^(3/2))."""
-    return 2 * m * R / printed_Da(a1, a2, L, R) ** 1.5 * printed_Sigma_bar(a1, a2, L, R,
-                                                                          corrected)
+    Sigma_bar = printed_Sigma_bar(a1, a2, L, R, corrected)
+    return 2 * m * R / printed_Da(a1, a2, L, R) ** 1.5 * Sigma_bar
 
 
 def _params(rng: np.random.Generator) -> dict[str, float]:
@@ -125,7 +128,7 @@ def test_mass_matrix_blocks(reduced, evaluator, tools) -> None:
     for r in tools.random_shapes(rng, 2):
         p = _params(rng)
         expected = printed_blocks(r[0], r[1], p['m'], p['L'], p['R'])
-        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected):
+        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected, strict=True):
             worst = max(worst, tools.rel_error(ev(blk, r, p), exp))
     assert worst < tools.REL_TOL
 
@@ -249,8 +252,9 @@ def test_compiled_connection_at_defaults(compiled, tools) -> None:
 
 def test_height_and_gamma_parities(compiled) -> None:
     """
-    Erratum 17: F2 = G2 = 0 on a1 = -a2 and F3 = G3 = 0 on a1 = a2 (the text swaps them);
-    the printed parities hold: F1, G1 even about both lines; F2, G2 even about a1 = a2 and odd
+    Erratum 17: F2 = G2 = 0 on a1 = -a2 and F3 = G3 = 0 on a1 = a2 (the text swaps them).
+
+    The printed parities hold: F1, G1 even about both lines; F2, G2 even about a1 = a2 and odd
     about a1 = -a2; F3, G3 even about a1 = -a2 and odd about a1 = a2.
     """
     model = compiled(SYSTEM)
@@ -273,8 +277,9 @@ def test_height_and_gamma_parities(compiled) -> None:
 
 def test_singular_shapes(compiled) -> None:
     """
-    Erratum 18: (+-pi/2, -+pi/2) singular; for L = R also (pi, pi); (a, a) elsewhere is only
-    a normalisation singularity (rho, Gamma_bar, Sigma regular).
+    Erratum 18: (+-pi/2, -+pi/2) is singular, and (pi, pi) for L = R.
+
+    Elsewhere (a, a) is only a normalisation singularity (rho, Gamma_bar, Sigma regular).
     """
     model = compiled(SYSTEM)
     sing = np.array([[np.pi / 2, -np.pi / 2, np.pi], [-np.pi / 2, np.pi / 2, np.pi]])
@@ -295,8 +300,10 @@ def test_singular_point_for_short_outer_links(compiled) -> None:
 
 def test_ch8_robot(compiled, tools) -> None:
     """
-    Erratum 22: the Ch. 8 robot has R = 2L and a massive middle link; it is still singular at
-    (+-pi/2, -+pi/2), not on the diagonal, and its middle link changes A.
+    Erratum 22: the Ch. 8 robot has R = 2L and a middle link with mass.
+
+    It is still singular at (+-pi/2, -+pi/2), not on the diagonal, and its middle link
+    changes A.
     """
     robot = compiled(SYSTEM, parameter_set='ch8_robot')
     assert robot.parameters['R'] == 2 * robot.parameters['L']

@@ -296,7 +296,7 @@ def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
     y = np.concatenate([np.zeros(nl), dyn.initial_fiber_velocity(q0, rd0), np.zeros(nl)])
 
     def rhs(t: float, yy: np.ndarray) -> np.ndarray:
-        r, rd, rdd = gait.r(t), gait.r_dot(t), gait.r_ddot(t)
+        r, rd, rdd = gait.state(t)
         g, gd = yy[:nl], yy[nl:2 * nl]
         q = np.concatenate([g, r])
         qd = np.concatenate([gd, rd])

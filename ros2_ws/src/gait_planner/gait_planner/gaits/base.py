@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 import math
+from typing import Any
 
 import numpy as np
 
@@ -119,6 +120,26 @@ class Gait:
         else:
             out = float(self.scale) * self.omega ** order * raw
         return out.reshape((self.base_dim, *tt.shape))
+
+    def _raw_all(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the raw curve and its first two s-derivatives, each (m, N)."""
+        return self._raw(s, 0), self._raw(s, 1), self._raw(s, 2)
+
+    def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Return ``(r, r_dot, r_ddot)`` at one time t (seconds), each of shape (m,).
+
+        Faster than three separate calls (one phase computation, one evaluation).
+        """
+        s = np.array([self.omega * float(t) + float(self.phase)]) % TWO_PI
+        raw0, raw1, raw2 = self._raw_all(s)
+        sc, w = float(self.scale), self.omega
+        c = self.center
+        r = c + sc * (np.asarray(raw0, dtype=float).reshape(-1) - c)
+        if self.offset:
+            r = r + np.asarray(self.offset, dtype=float)
+        return (r, sc * w * np.asarray(raw1, dtype=float).reshape(-1),
+                sc * w * w * np.asarray(raw2, dtype=float).reshape(-1))
 
     def r(self, t: np.ndarray | float) -> np.ndarray:
         """Return the shape r(t), shape (m, *t.shape)."""
@@ -254,6 +275,24 @@ class ExpressionGait(Gait):
         s = np.asarray(s, dtype=float)
         return np.stack([c(s, order) for c in self._compiled])
 
+    @cached_property
+    def _all_fn(self) -> Any:
+        from gait_planner.expr import T
+        import sympy as sp
+        exprs = [c.derivatives[k] for k in range(3) for c in self._compiled]
+        # A sympy tree built by the whitelist parser, printed to numpy code (no user text).
+        return sp.lambdify(T, exprs, modules='numpy', cse=True)
+
+    def _raw_all(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        m = self.base_dim
+        with np.errstate(all='ignore'):
+            vals = self._all_fn(float(np.asarray(s).reshape(-1)[0])) if np.size(s) == 1 \
+                else None
+        if vals is None:
+            return super()._raw_all(s)
+        arr = np.asarray(vals, dtype=float)
+        return arr[:m], arr[m:2 * m], arr[2 * m:]
+
     def _raw_breaks(self) -> tuple[float, ...]:
         return (0.0,)
 
@@ -280,8 +319,8 @@ class FourierGait(Gait):
         for label, coef in (('a', self.a), ('b', self.b)):
             if len(coef) not in (0, m):
                 raise GaitError(f'{label} must have {m} rows, got {len(coef)}.')
-            arr = np.asarray(coef, dtype=float) if coef else np.zeros((m, 0))
-            if not np.all(np.isfinite(arr)):
+            flat = [float(v) for row in coef for v in row]
+            if not np.all(np.isfinite(flat)):
                 raise GaitError(f'{label} must be finite, got {coef!r}.')
         super().__post_init__()
 

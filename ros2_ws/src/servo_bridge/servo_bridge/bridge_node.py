@@ -216,7 +216,8 @@ class BridgeNode(LifecycleNode):
             self._rejected += 1
             missing = [self.setup.joint_names[i] for i, p in enumerate(positions) if p is None]
             self.get_logger().warning(
-                f'/joint_commands rejected: missing or NaN joints {missing} (got {list(msg.name)})',
+                f'/joint_commands rejected: missing or NaN joints {missing} '
+                f'(got {list(msg.name)})',
                 throttle_duration_sec=2.0)
             return
         self._commands += 1
@@ -254,7 +255,8 @@ class BridgeNode(LifecycleNode):
         self.link.estop()
         self.get_logger().warning('ESTOP: holding; deactivate and activate to resume')
         response.success = True
-        response.message = 'estop: servos hold / motors brake; commands ignored until re-activation'
+        response.message = ('estop: servos hold / motors brake; commands ignored until '
+                            're-activation')
         return response
 
     def diagnostics_callback(self) -> None:
@@ -335,9 +337,9 @@ def main(args: list[str] | None = None) -> int:
     node = BridgeNode()
     code = 0
     try:
-        if node.get_parameter('autostart').value:
-            if node.trigger_configure() == TransitionCallbackReturn.SUCCESS:
-                node.trigger_activate()
+        if (node.get_parameter('autostart').value
+                and node.trigger_configure() == TransitionCallbackReturn.SUCCESS):
+            node.trigger_activate()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -19,8 +19,14 @@ from .mapping import (counts_to_rad, JointLimit, qpps_to_rad_per_s, qus_to_rad, 
 from .protocols import Decoded, DecodeResult, maestro, NeedMore, roboclaw, ssc32
 from .transport import Readback, SerialTransport
 
-__all__ = ['MaestroDriver', 'RoboclawDriver', 'Ssc32Driver', 'make_driver',
-           'maestro_acceleration_units', 'maestro_speed_units']
+__all__ = [
+    'MaestroDriver',
+    'RoboclawDriver',
+    'Ssc32Driver',
+    'maestro_acceleration_units',
+    'maestro_speed_units',
+    'make_driver',
+]
 
 #: Maestro units: speed 0.25 us per 10 ms = 25 us/s; acceleration 0.25 us per 10 ms per
 #: 80 ms = 312.5 us/s^2 (User's Guide, "Channel Settings").
@@ -66,7 +72,8 @@ class MaestroDriver:
         self.joint_names = config.joint_names
         self.limits = tuple(limits)
         s = config.maestro
-        self.framing = maestro.MaestroFraming(s.protocol, s.device_number, s.crc)  # type: ignore[arg-type]
+        framing = 'pololu' if s.protocol == 'pololu' else 'compact'
+        self.framing = maestro.MaestroFraming(framing, s.device_number, s.crc)
         chans = sorted(c.channel for c in self.channels)
         self.contiguous = chans == list(range(chans[0], chans[0] + len(chans)))
         self.use_multiple = s.multiple_targets and self.contiguous and len(chans) > 1
@@ -139,14 +146,14 @@ class Ssc32Driver:
 
     def frame(self, positions: Sequence[float], time_ms: int | None) -> bytes:
         """Return the group move to ``positions`` (arriving after ``time_ms``)."""
-        moves = tuple(ssc32.ServoMove(ch.channel, int(round(rad_to_us(ch, p))))
+        moves = tuple(ssc32.ServoMove(ch.channel, round(rad_to_us(ch, p)))
                       for ch, p in zip(self.channels, positions, strict=True))
         return ssc32.encode_command(ssc32.GroupMove(moves, time_ms))
 
     def write_targets(self, transport: SerialTransport, positions: Sequence[float],
                       velocities: Sequence[float], dt: float) -> None:
         """Write one group move, timed to the command interval if configured."""
-        time_ms = max(1, min(1000, int(round(dt * 1000)))) if self.timed else None
+        time_ms = max(1, min(1000, round(dt * 1000))) if self.timed else None
         transport.write(self.frame(positions, time_ms))
 
     def hold(self, transport: SerialTransport, positions: Sequence[float]) -> None:
@@ -162,7 +169,7 @@ class Ssc32Driver:
                                                                   strict=True)))
 
     def poll_errors(self, transport: SerialTransport) -> int:
-        """The SSC-32 reports no errors."""
+        """Return 0: the SSC-32 reports no errors."""
         return 0
 
 
@@ -267,11 +274,15 @@ class RoboclawDriver:
             tuple(qpps_to_rad_per_s(m, speeds[m.address, m.motor]) for m in self.motors))
 
     def poll_errors(self, transport: SerialTransport) -> int:
-        """Reply CRC errors are counted by the transport; nothing to poll."""
+        """Return 0: reply CRC errors are counted by the transport, nothing to poll."""
         return 0
 
 
-def make_driver(config: HardwareConfig, limits: Sequence[JointLimit]):  # type: ignore[no-untyped-def]
+def make_driver(config: HardwareConfig,
+                limits: Sequence[JointLimit]) -> MaestroDriver | Ssc32Driver | RoboclawDriver:
     """Return the driver of ``config.protocol``."""
-    cls = {'maestro': MaestroDriver, 'ssc32': Ssc32Driver, 'roboclaw': RoboclawDriver}
-    return cls[config.protocol](config, limits)
+    if config.protocol == 'maestro':
+        return MaestroDriver(config, limits)
+    if config.protocol == 'ssc32':
+        return Ssc32Driver(config, limits)
+    return RoboclawDriver(config, limits)

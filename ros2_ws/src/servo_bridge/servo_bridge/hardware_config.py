@@ -30,8 +30,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 __all__ = [
-    'HardwareConfig', 'HardwareConfigError', 'MaestroSettings', 'MotorChannel',
-    'PROTOCOLS', 'RoboclawSettings', 'ServoChannel', 'Ssc32Settings', 'parse_hardware',
+    'PROTOCOLS',
+    'HardwareConfig',
+    'HardwareConfigError',
+    'MaestroSettings',
+    'MotorChannel',
+    'RoboclawSettings',
+    'ServoChannel',
+    'Ssc32Settings',
+    'parse_hardware',
 ]
 
 #: Protocols the serial bridge speaks, with the channel range each controller has.

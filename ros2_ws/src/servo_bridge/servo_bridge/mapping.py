@@ -38,7 +38,7 @@ def us_to_rad(ch: ServoChannel, us: float) -> float:
 
 def rad_to_qus(ch: ServoChannel, rad: float) -> int:
     """Return the Maestro target (quarter-microseconds, integer) of joint angle ``rad``."""
-    return int(round(4.0 * rad_to_us(ch, rad)))
+    return round(4.0 * rad_to_us(ch, rad))
 
 
 def qus_to_rad(ch: ServoChannel, qus: int) -> float:
@@ -52,7 +52,7 @@ def _counts_per_rad(m: MotorChannel) -> float:
 
 def rad_to_counts(m: MotorChannel, rad: float) -> int:
     """Return the encoder count (integer) of joint angle ``rad``."""
-    return int(round(m.zero_offset + _counts_per_rad(m) * float(rad)))
+    return round(m.zero_offset + _counts_per_rad(m) * float(rad))
 
 
 def counts_to_rad(m: MotorChannel, counts: int) -> float:
@@ -62,7 +62,7 @@ def counts_to_rad(m: MotorChannel, counts: int) -> float:
 
 def rad_per_s_to_qpps(m: MotorChannel, rate: float) -> int:
     """Return the signed encoder speed (quadrature pulses per second) of a joint rate."""
-    return int(round(_counts_per_rad(m) * float(rate)))
+    return round(_counts_per_rad(m) * float(rate))
 
 
 def qpps_to_rad_per_s(m: MotorChannel, qpps: float) -> float:
@@ -95,7 +95,8 @@ class MotionLimiter:
 
     Each call moves every joint from its last output toward its target with a speed that is
     at most the joint's velocity limit, changes by at most ``acceleration * dt`` per call, and
-    is at most ``sqrt(2 a |error|) + |v_target|`` so a joint can stop at a held target without
+    is at most the speed from which the joint can still stop at the target (plus
+    ``|v_target|``) so a joint can stop at a held target without
     overshooting. Positions are clamped to the joint's range first.
     """
 
@@ -140,7 +141,11 @@ class MotionLimiter:
             p, v = self.position[i], self.velocity[i]
             err = goal[i] - p
             want = err / dt
-            cap = math.sqrt(2.0 * lim.acceleration * abs(err)) + abs(float(vt[i]))
+            # Fastest speed from which steps of a*dt deceleration still stop at the goal:
+            # k steps cover a dt^2 k (k + 1) / 2.
+            adt = lim.acceleration * dt
+            k = (math.sqrt(1.0 + 8.0 * abs(err) / (adt * dt)) - 1.0) / 2.0
+            cap = k * adt + abs(float(vt[i]))
             want = max(-cap, min(cap, want))
             want = max(v - lim.acceleration * dt, min(v + lim.acceleration * dt, want))
             want = max(-lim.velocity, min(lim.velocity, want))

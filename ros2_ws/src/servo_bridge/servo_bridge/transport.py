@@ -17,6 +17,7 @@ executor never waits on the serial port.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+import contextlib
 from dataclasses import dataclass, field, replace
 import threading
 import time
@@ -139,10 +140,8 @@ class SerialTransport:
         port, self._port = self._port, None
         self._rx.clear()
         if port is not None:
-            try:
+            with contextlib.suppress(serial.SerialException, OSError):
                 port.close()
-            except (serial.SerialException, OSError):
-                pass
 
     def __enter__(self) -> SerialTransport:
         """Open the port."""
@@ -240,7 +239,12 @@ class SerialTransport:
     def request(self, data: bytes, decode: Callable[[bytes], DecodeResult[T]],
                 timeout: float | None = None) -> T:
         """Write ``data`` (after dropping stale input) and return the decoded reply."""
-        if self._rx or (self._port is not None and self._port.in_waiting):
+        port = self._require()
+        try:
+            stale = bool(self._rx) or bool(port.in_waiting)
+        except (serial.SerialException, OSError) as exc:
+            raise self._lost(exc, 'read') from exc
+        if stale:
             self.discard_input()
         self.write(data)
         return self.read_frame(decode, timeout)
@@ -374,7 +378,8 @@ class ControllerLink:
         """Stop the link."""
         self.stop()
 
-    def submit(self, positions: Sequence[float], velocities: Sequence[float] | None = None) -> None:
+    def submit(self, positions: Sequence[float],
+               velocities: Sequence[float] | None = None) -> None:
         """Hand over the latest joint command (joint order); the thread writes it."""
         pos = tuple(float(p) for p in positions)
         vel = tuple(float(v) for v in velocities) if velocities else (0.0,) * len(pos)
@@ -460,6 +465,12 @@ class ControllerLink:
                 self._cycle(now, next_readback, next_errors)
             except (TransportError, ProtocolError) as exc:
                 self._on_error(exc)
+            except (serial.SerialException, OSError) as exc:
+                self._on_error(self.transport._lost(exc, 'i/o'))
+            except Exception as exc:
+                self._event(f'unexpected {type(exc).__name__}: {exc}')
+                self.transport.last_error = f'internal error: {exc!r}'
+                time.sleep(0.05)
             now = self._clock()
             if self._did_readback:
                 next_readback = max(next_readback + self.readback_period, now - 0.5 *
@@ -493,14 +504,19 @@ class ControllerLink:
                     self._hold_request = False
         now = self._clock()
         if hold:
-            self._do_hold(now, 'hold')
+            try:
+                self._do_hold(now, 'hold')
+            except (TransportError, ProtocolError):
+                with self._cond:  # retry on the next cycle
+                    self._hold_request = True
+                raise
         elif command is not None:
             self._write(now, command)
         elif (self._streaming and not self._tripped and not self._estopped
               and now - self._last_command > self.command_timeout):
+            self._do_hold(now, 'watchdog')  # raises (and retries) if the link fails
             self._tripped = True
             self._watchdog_trips += 1
-            self._do_hold(now, 'watchdog')
         if now >= next_readback:
             self._did_readback = True
             rb = self.driver.readback(self.transport)

@@ -63,8 +63,10 @@ _FAULT_KEYS = {'drop': 'drop_rate', 'corrupt': 'corrupt_rate', 'bad_crc': 'bad_c
 
 def parse_faults(specs: Sequence[str]) -> Faults:
     """
-    Parse ``drop=0.1``, ``corrupt=0.05``, ``bad_crc=0.1``, ``rx_drop=0.01``, ``delay=0.02``,
-    ``stall``, ``mute`` into :class:`Faults`.
+    Parse fault specifications into :class:`Faults`.
+
+    Items: ``drop=0.1``, ``corrupt=0.05``, ``bad_crc=0.1``, ``rx_drop=0.01``, ``delay=0.02``,
+    ``stall``, ``mute``.
 
     :raises ValueError: Naming the bad item.
     """
@@ -235,7 +237,7 @@ class PtyEmulator:
                     self.on_stall()
 
     def on_stall(self) -> None:
-        """Hook: called while stalled (e.g. zero the motor speeds)."""
+        """Apply a stall to the actuators (called every loop while stalled)."""
 
     def _run(self) -> None:
         while not self._stop.is_set():
@@ -250,15 +252,20 @@ class PtyEmulator:
                 continue
             if not ready:
                 continue
-            try:
-                chunk = os.read(master, 4096)
-            except BlockingIOError:
-                continue
-            except OSError as exc:
-                if exc.errno == errno.EIO:  # no slave open at the moment
-                    time.sleep(0.005)
+            with self.lock:
+                if self._master != master:  # vanished meanwhile
                     continue
-                raise
+                try:
+                    chunk = os.read(master, 4096)
+                except BlockingIOError:
+                    continue
+                except OSError as exc:
+                    if exc.errno != errno.EIO:  # EIO: no slave open at the moment
+                        raise
+                    chunk = b''
+            if not chunk:
+                time.sleep(0.005)
+                continue
             now = time.monotonic()
             self._rx_clock = max(self._rx_clock, now) + self._byte_time(len(chunk))
             if self.faults.rx_drop_rate:
@@ -292,7 +299,7 @@ class PtyEmulator:
                 self._send(reply)
 
     def on_protocol_error(self, exc: ProtocolError) -> None:
-        """Hook: a command could not be decoded (the device may record an error bit)."""
+        """Record that a command could not be decoded (e.g. set an error bit)."""
 
     def _send(self, reply: bytes) -> None:
         f = self.faults
@@ -310,9 +317,9 @@ class PtyEmulator:
             time.sleep(f.reply_delay)
         self._tx_clock = max(self._tx_clock, time.monotonic()) + self._byte_time(len(reply))
         self._sleep_until(self._tx_clock)
-        master = self._master
-        if master < 0 or not reply:
-            return
-        with contextlib.suppress(BlockingIOError, OSError):
-            os.write(master, reply)
-            self.bytes_out += len(reply)
+        with self.lock:
+            if self._master < 0 or not reply:
+                return
+            with contextlib.suppress(BlockingIOError, OSError):
+                os.write(self._master, reply)
+                self.bytes_out += len(reply)

@@ -74,7 +74,7 @@ class MaestroEmulator(PtyEmulator):
         super().__init__(**kwargs)
         self.device_number = device_number
         self.crc = crc
-        home = int(round(home_us * 4))
+        home = round(home_us * 4)
         self.servos = [ServoState(home, float(home)) for _ in range(channels)]
         self.errors = 0
 
@@ -118,7 +118,7 @@ class MaestroEmulator(PtyEmulator):
                 self._servo(cmd.channel).acceleration = cmd.acceleration
             elif isinstance(cmd, mp.GetPosition):
                 servo = self._servo(cmd.channel)
-                value = 0 if servo.target == 0 else int(round(servo.position))
+                value = 0 if servo.target == 0 else round(servo.position)
                 return mp.encode_position_reply(value)
             elif isinstance(cmd, mp.GetMovingState):
                 return mp.encode_moving_state_reply(

@@ -91,7 +91,7 @@ class RoboclawEmulator(PtyEmulator):
                 motor.step(h, self.tau, self.kp)
 
     def on_stall(self) -> None:
-        """A stalled motor does not turn: its speed is zero and its reference waits."""
+        """Hold the motors still: a stalled motor has zero speed and its reference waits."""
         for motor in self.motors:
             motor.speed = 0.0
             motor.ref_position = motor.encoder
@@ -125,16 +125,16 @@ class RoboclawEmulator(PtyEmulator):
             if c == rp.CMD_READ_VERSION:
                 return rp.encode_reply(self.address, c, self.version)
             if c in (rp.CMD_READ_ENCODER_M1, rp.CMD_READ_ENCODER_M2):
-                value = int(round(self.motors[c - rp.CMD_READ_ENCODER_M1].encoder))
+                value = round(self.motors[c - rp.CMD_READ_ENCODER_M1].encoder)
                 value = (value + 2**31) % 2**32 - 2**31
                 return rp.encode_reply(self.address, c, (value, 0x80 if value >= 0 else 0x82))
             if c in (rp.CMD_READ_SPEED_M1, rp.CMD_READ_SPEED_M2):
-                value = int(round(self.motors[c - rp.CMD_READ_SPEED_M1].speed))
+                value = round(self.motors[c - rp.CMD_READ_SPEED_M1].speed)
                 return rp.encode_reply(self.address, c, (value, 1 if value < 0 else 0))
             if c == rp.CMD_READ_ENCODERS:
-                return rp.encode_reply(self.address, c, tuple(int(round(m.encoder))
+                return rp.encode_reply(self.address, c, tuple(round(m.encoder)
                                                               for m in self.motors))
-            return rp.encode_reply(self.address, c, tuple(int(round(m.speed))
+            return rp.encode_reply(self.address, c, tuple(round(m.speed)
                                                           for m in self.motors))
         if c == rp.CMD_RESET_ENCODERS:
             for m in self.motors:
@@ -165,6 +165,6 @@ class RoboclawEmulator(PtyEmulator):
             return [m.encoder for m in self.motors]
 
     def speeds(self) -> list[float]:
-        """Return both motor speeds (qpps)."""
+        """Return the speed of each motor in qpps."""
         with self.lock:
             return [m.speed for m in self.motors]

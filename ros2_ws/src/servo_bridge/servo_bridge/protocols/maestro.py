@@ -23,14 +23,40 @@ from .common import check_range, Decoded, DecodeResult, NeedMore
 from .errors import ProtocolError
 
 __all__ = [
-    'CMD_GET_ERRORS', 'CMD_GET_MOVING_STATE', 'CMD_GET_POSITION', 'CMD_GO_HOME',
-    'CMD_SET_ACCELERATION', 'CMD_SET_MULTIPLE_TARGETS', 'CMD_SET_SPEED', 'CMD_SET_TARGET',
-    'ERROR_BITS', 'ERR_SERIAL_CRC', 'ERR_SERIAL_PROTOCOL', 'GetErrors', 'GetMovingState',
-    'GetPosition', 'GoHome', 'MAX_CHANNELS', 'MaestroCommand', 'MaestroFraming',
-    'MaestroPacket', 'POLOLU_START', 'SetAcceleration', 'SetMultipleTargets', 'SetSpeed',
-    'SetTarget', 'crc7', 'decode_command', 'decode_errors', 'decode_moving_state',
-    'decode_position', 'encode_command', 'encode_errors_reply', 'encode_moving_state_reply',
-    'encode_position_reply', 'reply_length',
+    'CMD_GET_ERRORS',
+    'CMD_GET_MOVING_STATE',
+    'CMD_GET_POSITION',
+    'CMD_GO_HOME',
+    'CMD_SET_ACCELERATION',
+    'CMD_SET_MULTIPLE_TARGETS',
+    'CMD_SET_SPEED',
+    'CMD_SET_TARGET',
+    'ERROR_BITS',
+    'ERR_SERIAL_CRC',
+    'ERR_SERIAL_PROTOCOL',
+    'MAX_CHANNELS',
+    'POLOLU_START',
+    'GetErrors',
+    'GetMovingState',
+    'GetPosition',
+    'GoHome',
+    'MaestroCommand',
+    'MaestroFraming',
+    'MaestroPacket',
+    'SetAcceleration',
+    'SetMultipleTargets',
+    'SetSpeed',
+    'SetTarget',
+    'crc7',
+    'decode_command',
+    'decode_errors',
+    'decode_moving_state',
+    'decode_position',
+    'encode_command',
+    'encode_errors_reply',
+    'encode_moving_state_reply',
+    'encode_position_reply',
+    'reply_length',
 ]
 
 CMD_SET_TARGET = 0x84
@@ -231,9 +257,9 @@ def _command_from(code: int, data: bytes) -> MaestroCommand:
     def u14(i: int) -> int:
         return data[i] | (data[i + 1] << 7)
 
-    if code in (CMD_SET_TARGET, CMD_SET_SPEED, CMD_SET_ACCELERATION, CMD_GET_POSITION):
-        if data[0] >= MAX_CHANNELS:
-            raise ProtocolError(f'channel: must be 0..23, got {data[0]}.')
+    if (code in (CMD_SET_TARGET, CMD_SET_SPEED, CMD_SET_ACCELERATION, CMD_GET_POSITION)
+            and data[0] >= MAX_CHANNELS):
+        raise ProtocolError(f'channel: must be 0..23, got {data[0]}.')
     if code == CMD_SET_TARGET:
         return SetTarget(data[0], u14(1))
     if code == CMD_SET_SPEED:

@@ -19,10 +19,25 @@ from .common import check_range, Decoded, DecodeResult, NeedMore
 from .errors import ProtocolError
 
 __all__ = [
-    'GroupMove', 'MAX_CHANNELS', 'MAX_LINE', 'MAX_PULSE_US', 'MIN_PULSE_US', 'QueryMovement',
-    'QueryPulse', 'ServoMove', 'Ssc32Command', 'Version', 'decode_command', 'decode_movement',
-    'decode_pulses', 'decode_version', 'encode_command', 'encode_movement_reply',
-    'encode_pulses_reply', 'encode_version_reply', 'reply_length',
+    'MAX_CHANNELS',
+    'MAX_LINE',
+    'MAX_PULSE_US',
+    'MIN_PULSE_US',
+    'GroupMove',
+    'QueryMovement',
+    'QueryPulse',
+    'ServoMove',
+    'Ssc32Command',
+    'Version',
+    'decode_command',
+    'decode_movement',
+    'decode_pulses',
+    'decode_version',
+    'encode_command',
+    'encode_movement_reply',
+    'encode_pulses_reply',
+    'encode_version_reply',
+    'reply_length',
 ]
 
 MAX_CHANNELS = 32
@@ -52,7 +67,7 @@ class GroupMove:
 
 @dataclass(frozen=True)
 class QueryMovement:
-    """``Q``: is the previous move done?"""
+    """``Q``: ask whether the previous move is done."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +94,7 @@ def _pulse(name: str, value: int) -> int:
 
 
 def encode_command(command: Ssc32Command) -> bytes:
-    """
+    r"""
     Return the line of ``command``, ended by a carriage return.
 
     Example: ``GroupMove((ServoMove(0, 1500, 100), ServoMove(1, 1600)), 500)`` is

@@ -18,18 +18,26 @@ __all__ = ['main', 'publish_traffic']
 
 
 def publish_traffic(node: Any, *, rate: float, topics: int, duration: float,
-                    joints: int = 6, prefix: str = '/traffic_') -> int:
+                    joints: int = 6, prefix: str = '/traffic_', wait_subscribers: int = 0,
+                    wait_timeout: float = 20.0) -> tuple[int, float]:
     """
     Publish ``sensor_msgs/JointState`` on ``topics`` topics at ``rate`` Hz for ``duration`` s.
 
     :param node: An rclpy node.
-    :returns: The number of messages published per topic.
+    :param wait_subscribers: First wait (up to ``wait_timeout`` s) until every topic has
+        this many subscribers.
+    :returns: The number of messages published per topic and the seconds publishing took.
     """
     from rclpy.qos import QoSProfile
     from sensor_msgs.msg import JointState
 
     pubs = [node.create_publisher(JointState, f'{prefix}{i}', QoSProfile(depth=1000))
             for i in range(topics)]
+    end = time.monotonic() + wait_timeout
+    while wait_subscribers and time.monotonic() < end and any(
+            p.get_subscription_count() < wait_subscribers for p in pubs):
+        time.sleep(0.05)
+    print('traffic: started', flush=True)
     msg = JointState()
     msg.name = [f'joint_{j}' for j in range(joints)]
     period = 1e9 / rate
@@ -45,7 +53,7 @@ def publish_traffic(node: Any, *, rate: float, topics: int, duration: float,
         msg.velocity = [0.0] * joints
         for pub in pubs:
             pub.publish(msg)
-    return count
+    return count, (time.time_ns() - t0) * 1e-9
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,26 +64,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--duration', type=float, default=5.0)
     parser.add_argument('--prefix', default='/traffic_')
     parser.add_argument('--wait-subscribers', type=int, default=0,
-                        help='wait (up to 20 s) until each topic has this many subscribers')
+                        help='wait (up to 20 s) until every topic has this many subscribers')
     args = parser.parse_args(argv)
     import rclpy
 
     rclpy.init()
     node = rclpy.create_node('traffic')
     try:
-        from rclpy.qos import QoSProfile
-        from sensor_msgs.msg import JointState
-        if args.wait_subscribers:
-            probe = node.create_publisher(JointState, f'{args.prefix}0', QoSProfile(depth=1))
-            end = time.monotonic() + 20.0
-            while probe.get_subscription_count() < args.wait_subscribers \
-                    and time.monotonic() < end:
-                time.sleep(0.05)
-        print('traffic: started', flush=True)
-        sent = publish_traffic(node, rate=args.rate, topics=args.topics,
-                               duration=args.duration, prefix=args.prefix)
-        print(f'traffic: published {sent} messages on each of {args.topics} topic(s)',
-              flush=True)
+        sent, took = publish_traffic(node, rate=args.rate, topics=args.topics,
+                                     duration=args.duration, prefix=args.prefix,
+                                     wait_subscribers=args.wait_subscribers)
+        print(f'traffic: published {sent} messages on each of {args.topics} topic(s) in '
+              f'{took:.3f} s', flush=True)
         time.sleep(0.5)
     finally:
         node.destroy_node()

@@ -1,0 +1,101 @@
+"""
+Faults between the bridge node and a Maestro emulator: watchdog, estop, vanishing port,
+corrupted replies. The node must stay alive through all of them.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+
+from servo_bridge.emulators import MaestroEmulator
+from servo_bridge.protocols import maestro as mp
+
+pytestmark = pytest.mark.ros
+
+ROBOT = 'lego_pivoting_snake'
+COMMAND_TIMEOUT = 0.25   # hardware.command_timeout of the robot file
+READBACK_HZ = 20.0       # hardware.readback_hz: the link thread's longest tick
+
+
+def _start(ros_process, probe, wait_until, emu):
+    link = emu.path
+    bridge = ros_process('servo_bridge', 'servo_bridge_node', '--ros-args',
+                         '-p', f'robot:={ROBOT}', '-p', f'port:={link}')
+    wait_until(lambda: probe.last_diag().get('link') == 'up'
+               and probe.last_diag().get('lifecycle') == 'active', 20, what='bridge active')
+    return bridge
+
+
+def _target_frames(emu):
+    with emu.lock:
+        return [(t, f.command.targets) for t, f in emu.log
+                if isinstance(f.command, mp.SetMultipleTargets)]
+
+
+def test_watchdog_holds_then_estop_latches(tmp_path, ros_process, probe, wait_until):
+    with MaestroEmulator(link=tmp_path / 'maestro-port') as emu:
+        bridge = _start(ros_process, probe, wait_until, emu)
+        probe.stream(0.8, lambda t: [0.4 * math.sin(2 * math.pi * t), 0.2])
+        wait_until(lambda: probe.last_diag().get('watchdog_tripped') == 'true', 3,
+                   what='watchdog on /diagnostics')
+        frames = _target_frames(emu)
+        # The last frame is the hold; the one before it the last streamed command. The hold
+        # follows within command_timeout + one tick (+ scheduling slack on a loaded machine).
+        (t_cmd, _), (t_hold, held) = frames[-2], frames[-1]
+        assert COMMAND_TIMEOUT * 0.9 <= t_hold - t_cmd <= COMMAND_TIMEOUT + 1 / READBACK_HZ + 0.15
+        # Held: the servos' targets are where they were; nothing else is written.
+        time.sleep(0.3)
+        assert _target_frames(emu)[-1][0] == t_hold
+        assert [s.target for s in emu.servos[:2]] == list(held)
+        assert probe.last_diag()['message'].startswith('watchdog')
+        # Commands resume the stream; an estop holds and ignores later commands.
+        probe.stream(0.3, lambda t: [0.1, 0.1])
+        wait_until(lambda: probe.last_diag().get('watchdog_tripped') == 'false', 3,
+                   what='watchdog cleared')
+        from std_srvs.srv import Trigger
+        response = probe.call(Trigger, '/servo_bridge/estop', Trigger.Request())
+        assert response.success
+        before = [s.target for s in emu.servos[:2]]
+        probe.stream(0.4, lambda t: [-0.5, -0.5])
+        assert [s.target for s in emu.servos[:2]] == before
+        assert probe.last_diag()['estop'] == 'true'
+        assert bridge.alive()
+
+
+def test_vanishing_port_and_corrupted_replies(tmp_path, ros_process, probe, wait_until):
+    with MaestroEmulator(link=tmp_path / 'maestro-port') as emu:
+        bridge = _start(ros_process, probe, wait_until, emu)
+        probe.stream(0.4, lambda t: [0.2, 0.0])
+        emu.vanish()
+        probe.stream(0.5, lambda t: [0.25, 0.0])
+        wait_until(lambda: probe.last_diag().get('link') == 'down', 5,
+                   what='link down on /diagnostics')
+        diag = probe.last_diag()
+        assert diag['level'] == '2' and diag['message'].startswith('link down')
+        assert int(diag['disconnects']) >= 1
+        assert bridge.alive()
+        assert probe.lifecycle_state() == 'active'
+        time.sleep(0.5)
+        emu.restore()
+        # Reconnects when the port returns, and the stream resumes on the new pty.
+        probe.stream(1.0, lambda t: [0.3, -0.1])
+        wait_until(lambda: probe.last_diag().get('link') == 'up', 5, what='link up again')
+        assert int(probe.last_diag()['reconnects']) >= 1
+        probe.stream(0.5, lambda t: [0.3, -0.1])
+        assert emu.positions_us()[0] == pytest.approx(1500 + 636.62 * 0.3, abs=1.0)
+        wait_until(lambda: probe.last_state().header.frame_id == 'measured', 3,
+                   what='measured joint states again')
+        # Corrupted and dropped reply bytes are counted, never fatal.
+        emu.faults.corrupt_rate = 0.5
+        emu.faults.drop_rate = 0.05
+        probe.stream(1.0, lambda t: [0.3, -0.1])
+        wait_until(lambda: int(probe.last_diag().get('protocol_errors', 0))
+                   + int(probe.last_diag().get('timeouts', 0)) > 0, 3,
+                   what='errors counted on /diagnostics')
+        emu.faults.corrupt_rate = emu.faults.drop_rate = 0.0
+        probe.stream(0.5, lambda t: [0.3, -0.1])
+        wait_until(lambda: probe.last_diag().get('message') == 'link up', 3, what='healthy')
+        assert bridge.alive()

@@ -44,7 +44,7 @@ class BridgeProbe:
         while self._running:
             try:
                 self.executor.spin_once(timeout_sec=0.02)
-            except Exception:  # noqa: BLE001 - context shut down under us at teardown
+            except Exception:  # the context is shut down under us at teardown
                 return
 
     def _on_state(self, msg: Any) -> None:
@@ -123,7 +123,8 @@ class BridgeProbe:
         """Return the bridge's lifecycle state label."""
         from lifecycle_msgs.srv import GetState
 
-        return self.call(GetState, '/servo_bridge/get_state', GetState.Request()).current_state.label
+        response = self.call(GetState, '/servo_bridge/get_state', GetState.Request())
+        return response.current_state.label
 
     def change_state(self, transition: int) -> bool:
         """Trigger a lifecycle transition; return its success."""

@@ -74,6 +74,7 @@ class SimulationResult:
     :param g: group coordinates at the samples (angles unwrapped), shape (N, l).
     :param rho: rho at the samples, shape (l-k, N), or None.
     :param error_estimate: integrator error estimate of ``net`` (reduced) or the tolerance.
+    :param g_dot: fiber coordinate rates at the samples (full route only), shape (N, l).
     """
 
     system: str
@@ -95,6 +96,7 @@ class SimulationResult:
     g: np.ndarray = field(repr=False)
     rho: np.ndarray | None = field(repr=False, default=None)
     error_estimate: float = 0.0
+    g_dot: np.ndarray | None = field(repr=False, default=None)
 
     def to_json(self) -> dict[str, Any]:
         """Return the JSON object of ``gaitplan simulate --json`` (keys of issue 4)."""
@@ -304,7 +306,7 @@ def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
         xi = group.lifted_action(g) @ gd
         return np.concatenate([gd, gdd, xi])
 
-    out = np.empty((samples.size, nl))
+    out = np.empty((samples.size, 2 * nl))
     for lo, hi in itertools.pairwise(breaks):
         sel = (samples >= lo) & (samples <= hi)
         sol = solve_ivp(rhs, (lo, hi), y, method='DOP853', rtol=rtol, atol=rtol,
@@ -313,9 +315,9 @@ def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
             raise GaitError(f'full simulation of {gait.name!r} failed at t = {sol.t[-1]:.6g}: '
                             f'{sol.message}')
         if np.any(sel):
-            out[sel] = sol.sol(samples[sel])[:nl].T
+            out[sel] = sol.sol(samples[sel])[:2 * nl].T
         y = sol.y[:, -1]
-    return out, y[2 * nl:]
+    return out[:, :nl], out[:, nl:], y[2 * nl:]
 
 
 def _sample_times(gait: Gait, cycles: int, per_cycle: int = 200) -> np.ndarray:
@@ -372,6 +374,7 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
         rate = np.einsum('pijn,in,jn->pn', np.asarray(model.Sigma(rq)), rdq, rdq)
         rho_act = float(np.sum(np.max(np.abs(rate), axis=0) * wq)) / n
     kind = classify(rho_max, rho_act, i_geo / n, geo_act, bool(model.has_momentum))
+    gd_s = None
     if method == 'reduced':
         idx = np.searchsorted(edges, samples)
         idx = np.clip(idx, 0, edges.size - 1)
@@ -386,8 +389,9 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
         t_s = samples
         ends_t = np.arange(1, n + 1) * float(gait.period)
         all_t = np.unique(np.concatenate([samples, ends_t]))
-        g_all, zeta = _full(model, gait, n, all_t)
+        g_all, gd_all, zeta = _full(model, gait, n, all_t)
         g_s = g_all[np.searchsorted(all_t, samples)]
+        gd_s = gd_all[np.searchsorted(all_t, samples)]
         per_cycle = g_all[np.searchsorted(all_t, ends_t)]
         net = per_cycle[-1]
         err = 1e-12
@@ -401,7 +405,7 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
         net_matrix=group.matrix(net), per_cycle=np.asarray(per_cycle), zeta=np.asarray(zeta),
         I_geo=i_geo, I_dyn=i_dyn, rho_final=rho_final, gait_type=kind,
         min_singular_distance=dist, t=t_s, r=gait.r(t_s), g=g_s, rho=rho_s,
-        error_estimate=err)
+        error_estimate=err, g_dot=gd_s)
 
 
 @dataclass(frozen=True)

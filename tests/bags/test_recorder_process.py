@@ -95,6 +95,8 @@ def test_sigint_finishes_the_bag_with_latched_topic_qos(
                            f'output:={bag_dir}', '-p',
                            "topics:=['/traffic_0','/gait_planner/joint_trajectory']", '-p',
                            'max_split_duration:=0.5')
+    wait_until(lambda: 'recording /gait_planner/joint_trajectory' in recorder.output(), 20,
+               what='the recorder to find the latched topic')
     traffic = spawn([sys.executable, '-m', 'gait_executor.traffic', '--rate', '200',
                      '--duration', '1.5', '--wait-subscribers', '1'])
     wait_until(lambda: 'published' in traffic.output(), 30, what='traffic end')

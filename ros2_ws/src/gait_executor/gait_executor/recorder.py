@@ -41,6 +41,7 @@ __all__ = [
     'Recorder',
     'RecorderSettings',
     'default_bag_name',
+    'drain',
     'import_message_class',
     'qos_from_rclpy',
     'recorder_argv',
@@ -324,6 +325,22 @@ def recorder_argv(output: Path | str, *, topics: Sequence[str] | None = None,
     return args
 
 
+def drain(executor: Any, recorder: Recorder, *, quiet: float = 0.2,
+          limit: float = 3.0) -> None:
+    """
+    Keep spinning until no message arrived for ``quiet`` s (at most ``limit`` s).
+
+    Called on a stop request before :meth:`Recorder.close`, so messages already delivered to
+    the subscriptions' queues still reach the bag.
+    """
+    end = time.monotonic() + limit
+    last_count, last_change = recorder.message_count, time.monotonic()
+    while time.monotonic() < end and time.monotonic() - last_change < quiet:
+        executor.spin_once(timeout_sec=0.02)
+        if recorder.message_count != last_count:
+            last_count, last_change = recorder.message_count, time.monotonic()
+
+
 @dataclass(frozen=True)
 class RecordResult:
     """What :func:`run_recorder` recorded."""
@@ -370,6 +387,8 @@ def run_recorder(settings: RecorderSettings, *, duration: float | None = None,
         try:
             while not stop.is_set() and context.ok() and (end is None or time.monotonic() < end):
                 executor.spin_once(timeout_sec=0.1)
+            if context.ok() and recorder.error is None:
+                drain(executor, recorder)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         finally:

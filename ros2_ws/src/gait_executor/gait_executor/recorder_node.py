@@ -16,16 +16,19 @@ The process exits 1 when the bag cannot be written (the message says why).
 from __future__ import annotations
 
 from pathlib import Path
+import signal
 import sys
+import threading
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 import yaml
 
 from .bag.errors import BagError
-from .recorder import DEFAULT_TOPICS, default_bag_name, Recorder, RecorderSettings
+from .recorder import DEFAULT_TOPICS, default_bag_name, drain, Recorder, RecorderSettings
 
 __all__ = ['RecorderNode', 'load_context_file', 'main']
 
@@ -85,21 +88,28 @@ class RecorderNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the recorder until SIGINT/SIGTERM (or a write error); return the exit code."""
-    rclpy.init(args=args)
+    stop = threading.Event()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, lambda *_: stop.set())
+                for sig in (signal.SIGINT, signal.SIGTERM)}
     node: RecorderNode | None = None
     code = 0
     try:
         node = RecorderNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok() and node.failed is None:
+        while rclpy.ok() and node.failed is None and not stop.is_set():
             executor.spin_once(timeout_sec=0.2)
+        if rclpy.ok() and node.failed is None:
+            drain(executor, node.recorder)  # what DDS delivered already goes in the bag
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except BagError as err:
         print(f'recorder_node: {err}', file=sys.stderr)
         code = 1
     finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         if node is not None:
             path = node.recorder.close()
             if node.failed is not None:

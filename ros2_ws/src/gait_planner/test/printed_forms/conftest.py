@@ -88,9 +88,17 @@ def random_shapes(rng: np.random.Generator, m: int, *, count: int = N_SHAPES,
 
 
 @pytest.fixture(scope='session')
-def reduced() -> Callable[[str], Any]:
-    """Return a memoised reduce: the symbolic ReducedModel of a system id, once per session."""
-    return _reduced
+def reduced(request: pytest.FixtureRequest) -> Callable[[str], Any]:
+    """
+    Return a memoised reduce: the symbolic ReducedModel of a system id, once per session.
+
+    The package-level ``derived`` fixture (../conftest.py) is reused when present, so the
+    unit tests and these tests derive each system only once per session.
+    """
+    try:
+        return request.getfixturevalue('derived')
+    except pytest.FixtureLookupError:
+        return _reduced
 
 
 @pytest.fixture(scope='session')

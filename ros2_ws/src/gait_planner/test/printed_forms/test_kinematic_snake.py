@@ -179,13 +179,22 @@ def test_singular_sets(compiled) -> None:
 
 
 def test_printed_convention_singular_line(evaluator) -> None:
-    """Erratum 9: in the printed convention the singular line is sigma1 = sigma2 (l1)."""
+    """
+    Erratum 9: in the printed convention the singular line is sigma1 = sigma2 (l1).
+
+    For L = R the unbounded set l3 of F3 adds a1 = pi and a2 = pi.
+    """
     rm = _printed_convention_model()
     ev = evaluator(rm)
     p = {'L': 1.3, 'R': 0.8, 'm': 1.0}
     for s in (-2.0, -0.4, 0.9, 2.2):
         assert abs(np.linalg.det(ev(rm.singular_matrix, (s, s), p))) < 1e-12
         assert abs(np.linalg.det(ev(rm.singular_matrix, (s, -s), p))) > 1e-3
+        assert abs(np.linalg.det(ev(rm.singular_matrix, (np.pi, s), p))) > 1e-3
+    equal = {'L': 1.0, 'R': 1.0, 'm': 1.0}
+    for s in (-2.0, -0.4, 0.9, 2.2):
+        assert abs(np.linalg.det(ev(rm.singular_matrix, (np.pi, s), equal))) < 1e-12
+        assert abs(np.linalg.det(ev(rm.singular_matrix, (s, np.pi), equal))) < 1e-12
 
 
 def test_height_function_claims(compiled) -> None:

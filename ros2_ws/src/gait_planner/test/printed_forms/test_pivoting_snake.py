@@ -88,3 +88,12 @@ def test_no_singular_shapes(compiled) -> None:
     model = compiled(SYSTEM)
     r = np.stack(np.meshgrid(np.linspace(-np.pi, np.pi, 41), np.linspace(-np.pi, np.pi, 41)))
     assert not np.any(model.is_singular(r))
+
+
+def test_gait_region_is_non_negative(compiled) -> None:
+    """Section 7.1.3 (erratum 8): the square [0, pi]^2 of Table 7.5's gait has F >= 0."""
+    model = compiled(SYSTEM)
+    g = np.linspace(0.0, np.pi, 31)
+    F = model.height(np.stack(np.meshgrid(g, g)))[0]
+    assert np.min(F) > -1e-14
+    assert np.max(F) > 0.05

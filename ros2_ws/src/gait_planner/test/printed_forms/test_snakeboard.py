@@ -121,6 +121,7 @@ def test_generalized_momentum(reduced, evaluator, tools) -> None:
     for r in _shapes(rng, tools):
         p = _params(rng)
         Om = ev(rm.Omega, r, p).reshape(1, 3)
+        worst = max(worst, tools.rel_error(Om[0], [p['L'] / np.tan(r[0]), 0.0, 1.0]))
         coeffs = np.hstack([Om @ ev(rm.I, r, p), Om @ ev(rm.IA, r, p)]).ravel()
         worst = max(worst, tools.rel_error(coeffs, printed_momentum(r[0], p['M'], p['L'],
                                                                     p['J_r'])))
@@ -186,13 +187,21 @@ def test_scaled_momentum(reduced, evaluator, tools) -> None:
     np.testing.assert_allclose(ratios, ratios[0], rtol=1e-10)
 
 
-def test_height_functions(compiled, tools) -> None:
-    """Section 7.4.1: F1 = J_r cos 2a1/(M L), F2 = 0, F3 = J_r sin 2a1/(M L^2) (defaults)."""
+def test_height_functions(compiled, reduced, evaluator, tools) -> None:
+    """Section 7.4.1: F1 = J_r cos 2a1/(M L), F2 = 0, F3 = J_r sin 2a1/(M L^2)."""
     model = compiled(SYSTEM)
     rng = np.random.default_rng(7416)
     r = _shapes(rng, tools).T
     assert tools.rel_error(model.height(r), printed_heights(r[0], 1.0, 1.0, 0.5)) \
         < tools.REL_TOL
+    rm = reduced(SYSTEM)
+    ev = evaluator(rm)
+    worst = 0.0
+    for x in _shapes(rng, tools)[:10]:
+        p = _params(rng)
+        worst = max(worst, tools.rel_error(ev(rm.height, x, p)[:, 0],
+                                           printed_heights(x[0], p['M'], p['L'], p['J_r'])))
+    assert worst < tools.REL_TOL
 
 
 def test_gamma_functions(compiled, tools) -> None:

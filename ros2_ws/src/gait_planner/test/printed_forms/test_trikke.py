@@ -169,6 +169,8 @@ def test_generalized_momentum(reduced, evaluator, tools) -> None:
     for r in _shapes(rng, tools):
         p = _general_params(rng)
         Om = ev(rm.Omega, r, p).reshape(1, 3)
+        printed_Om = [(p['R'] + p['L'] * cos(r[0])) / sin(r[0]), 0.0, 1.0]
+        worst = max(worst, tools.rel_error(Om[0], printed_Om))
         coeffs = np.hstack([Om @ ev(rm.I, r, p), Om @ ev(rm.IA, r, p)]).ravel()
         worst = max(worst, tools.rel_error(coeffs, printed_momentum(r[0], *p.values())))
     assert worst < tools.REL_TOL

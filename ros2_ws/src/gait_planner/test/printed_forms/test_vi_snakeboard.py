@@ -317,3 +317,25 @@ def test_ch8_robot(compiled, tools) -> None:
     A = robot.A(r)
     massless = printed_A(r[0], r[1], robot.parameters['L'], robot.parameters['R'])
     assert tools.rel_error(A, massless) > 1e-3
+
+
+def test_purely_kinematic_lines(compiled) -> None:
+    """
+    Section 7.4.2: l1 = {a2 = a1 + k pi} and l2 = {a2 = -a1 + 2k pi} keep rho_dot = 0.
+
+    Both are integral curves of rho_dot = 0 (erratum 24: a1 = a2 is a purely kinematic
+    line).  For the Ch. 8 robot (massive middle link) a2 = a1 and a2 = -a1 still are, by the
+    front/back symmetry, but a2 = a1 + pi is not.
+    """
+    t = np.linspace(-1.3, 1.3, 9)
+    one = np.ones_like(t)
+    thesis, robot = compiled(SYSTEM), compiled(SYSTEM, parameter_set='ch8_robot')
+    lines = [(np.stack([t, t]), np.stack([one, one])),
+             (np.stack([t, -t]), np.stack([one, -one])),
+             (np.stack([t, t + np.pi]), np.stack([one, one]))]
+    for model, count in ((thesis, 3), (robot, 2)):
+        for r, r_dot in lines[:count]:
+            assert np.max(np.abs(model.rho_dot(r, r_dot))) < 1e-12
+        off = model.rho_dot(np.stack([t, t + 0.5]), np.stack([one, one]))
+        assert np.max(np.abs(off)) > 1e-3
+    assert np.max(np.abs(robot.rho_dot(*lines[2]))) > 1e-3

@@ -1,0 +1,60 @@
+"""``gaitctl record``, ``bag info``, ``bag recover`` and ``analyze`` as a user runs them."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import json
+from pathlib import Path
+import subprocess
+import sys
+from typing import Any
+
+from gait_executor.bag import BagReader
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+GAITCTL = ROOT / 'ros2_ws' / 'install' / 'gait_bringup' / 'lib' / 'gait_bringup' / 'gaitctl'
+
+
+def gaitctl(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, str(GAITCTL), *args], capture_output=True,
+                          text=True, timeout=60, check=False)
+
+
+@pytest.mark.ros
+def test_record_for_a_duration_then_info_and_analyze(
+        spawn: Callable[..., Any], ros_domain_id: int, tmp_path: Path,
+        wait_until: Callable[..., None]) -> None:
+    bag_dir = tmp_path / 'rec'
+    record = spawn([sys.executable, str(GAITCTL), 'record', '--topics', '/traffic_0', '-o',
+                    str(bag_dir), '--duration', '4', '--context', 'operator=test'])
+    traffic = spawn([sys.executable, '-m', 'gait_executor.traffic', '--rate', '200',
+                     '--duration', '1', '--wait-subscribers', '1'])
+    wait_until(lambda: not record.alive(), 30, what='gaitctl record to stop')
+    assert record.popen.returncode == 0, record.output()
+    assert 'published 200' in traffic.output()
+    with BagReader(bag_dir) as bag:
+        assert bag.message_counts() == {'/traffic_0': 200}
+        assert bag.custom_data['operator'] == 'test'
+    info = gaitctl('bag', 'info', str(bag_dir))
+    assert info.returncode == 0
+    assert 'Messages:          200' in info.stdout
+    assert 'Topic: /traffic_0 | Type: sensor_msgs/msg/JointState | Count: 200' in info.stdout
+    analysis = gaitctl('analyze', str(bag_dir), '--json', '--no-figures')
+    assert analysis.returncode == 0, analysis.stderr
+    summary = json.loads(analysis.stdout)
+    assert summary['measured_net'] is None
+    assert any('no odometry' in w for w in summary['warnings'])
+    assert (tmp_path / 'rec_analysis' / 'summary.json').is_file()
+
+
+def test_verbs_report_bad_input(tmp_path: Path) -> None:
+    (tmp_path / 'junk').mkdir()
+    for args, needle in ((['bag', 'info', str(tmp_path / 'junk')], 'no metadata.yaml'),
+                         (['bag', 'recover', str(tmp_path / 'junk')], 'no .mcap file'),
+                         (['analyze', str(tmp_path / 'junk')], 'not a rosbag2 bag'),
+                         (['record', '--context', 'novalue', '-o', str(tmp_path / 'r'),
+                           '--duration', '0.1'], 'KEY=VALUE')):
+        result = gaitctl(*args)
+        assert result.returncode == 1, (args, result.stdout, result.stderr)
+        assert needle in result.stderr, result.stderr

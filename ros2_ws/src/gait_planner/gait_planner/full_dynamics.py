@@ -253,12 +253,12 @@ def build_full_dynamics(description: SystemDescription,
         arr = np.array([np.broadcast_to(v, qv.shape[1:]) for v in vals], dtype=float)
         return arr.reshape(nb, dim, *qv.shape[1:])
 
-    angles = None
-    if fang is not None:
-        def angles(qv: np.ndarray) -> np.ndarray:
-            qv = np.asarray(qv, dtype=float)
-            vals = fang(*qv)
-            return np.array([np.broadcast_to(v, qv.shape[1:]) for v in vals], dtype=float)
+    def _angles(qv: np.ndarray) -> np.ndarray:
+        qv = np.asarray(qv, dtype=float)
+        vals = fang(*qv)
+        return np.array([np.broadcast_to(v, qv.shape[1:]) for v in vals], dtype=float)
+
+    angles = _angles if fang is not None else None
 
     return FullDynamics(description.id, group, nl, m, c, terms, positions,
                         np.asarray(masses), np.asarray(inertias) if inertias else None, angles)

@@ -95,7 +95,7 @@ def plot_functions(model: Any, gaits: list[Gait], out: str | Path, *, what: str 
     """
     plt = _plt()
     out = Path(out)
-    m, nl = int(model.m), int(model.nl)
+    m, nl = int(model.m), int(model.l)
     coords = list(model.fiber_coordinates)
     names = _labels(model)
     if m == 1:
@@ -167,7 +167,7 @@ def plot_connection(model: Any, out: str | Path, *, grid: int = 121) -> Path:
     """Draw every component A^i_j of the connection over the base space."""
     plt = _plt()
     out = Path(out)
-    m, nl = int(model.m), int(model.nl)
+    m, nl = int(model.m), int(model.l)
     rng = _ranges(model, [])
     fig, axes = plt.subplots(nl, m, figsize=(3.6 * m, 3.0 * nl), squeeze=False)
     if m == 1:

@@ -11,6 +11,7 @@ from gait_planner.errors import GaitError
 from gait_planner.gaits import (
     expression_gait, ExpressionGait, FourierGait, PiecewiseGait, PolygonGait, smooth_step,
 )
+import itertools
 
 TWO_PI = 2.0 * math.pi
 
@@ -69,7 +70,7 @@ def test_polygon_visits_vertices_with_zero_corner_velocity() -> None:
     # durations proportional to edge lengths (1, 2, 1, 2)
     np.testing.assert_allclose(np.diff(knots) / TWO_PI, [1 / 6, 2 / 6, 1 / 6, 2 / 6])
     inner = np.concatenate([np.linspace(a + 0.05, b - 0.05, 5)
-                            for a, b in zip(knots[:-1], knots[1:], strict=True)])
+                            for a, b in itertools.pairwise(knots)])
     _fd_check(g, inner)
     assert abs(smooth_step(np.array(1.0), 0) - 1.0) < 1e-15
 
@@ -83,7 +84,7 @@ def test_piecewise_gait_joins_pieces() -> None:
     assert g.closure_gap() < 1e-12
     t = np.array([0.5, 1.0, 3.0, 5.0])
     _fd_check(g, t)
-    with pytest.raises(GaitError, match='piece 0 .* ends at'):
+    with pytest.raises(GaitError, match=r'piece 0 .* ends at'):
         PiecewiseGait(pieces=(up, ExpressionGait(expressions=('2', '0'))))
 
 

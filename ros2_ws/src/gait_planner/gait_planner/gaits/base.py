@@ -142,7 +142,7 @@ class Gait:
                 sc * w * w * np.asarray(raw2, dtype=float).reshape(-1))
 
     def r(self, t: np.ndarray | float) -> np.ndarray:
-        """Return the shape r(t), shape (m, *t.shape)."""
+        """Return the shape at times t (seconds), shape (m, *t.shape)."""
         return self._eval(t, 0)
 
     def r_dot(self, t: np.ndarray | float) -> np.ndarray:

@@ -67,7 +67,7 @@ DESCRIPTION = SystemDescription(
         Wheel('back', (-L, 0), -a1),
     ),
     joint_limits=((-math.pi / 2, math.pi / 2), (-2 * math.pi, 2 * math.pi)),
-    momentum_scaling=(sp.Integer(0), sp.Integer(0), sp.Integer(1)),
+    momentum_scaling=(0, 0, 1),
     notes='Frame at the board centre (errata.md); Omega third component 1 (7.17); singular '
           'at alpha1 = +-pi/2 (erratum 9); (7.20) sign per erratum 7.',
 )

@@ -68,7 +68,7 @@ DESCRIPTION = SystemDescription(
         Wheel('wheel_R', _TIP, a1),
     ),
     joint_limits=((-_LIMIT, _LIMIT),),
-    momentum_scaling=(sp.Integer(0), sp.Integer(0), sp.Integer(1)),
+    momentum_scaling=(0, 0, 1),
     notes='Frame at the wheel of link L (errata.md); Omega third component 1 (7.8); Gamma, '
           '(7.12) and Delta read with errata 2-4.',
 )

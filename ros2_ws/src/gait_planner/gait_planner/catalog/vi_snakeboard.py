@@ -21,10 +21,10 @@ R^2 times the correct denominator (A = R^2/(2 D_a) [A^i_j]) and Sigma_bar_11 has
 flipped.  Zero lines of F2, G2 and F3, G3 are swapped in the text (erratum 17).
 
 Momentum normalisation: the thesis' Omega = (w1 x w2) / sin(a1 - a2), with w1, w2 the rows
-of (7.21).  Its third component is exactly 1 (the third component of w1 x w2 is
-sin(a1 - a2)), so ``momentum_scaling = (0, 0, 1)`` is the same Omega and does not depend on
-the sign of the constraint rows; it reproduces p of (7.23).  p and Gamma are singular on
-a1 = a2, an artefact of the normalisation.  Singular shapes (erratum 18): (+-pi/2, -+pi/2),
+of (7.21) (``momentum_scaling = 1 / sin(a1 - a2)`` times the canonical row w1 x w2; the wheel
+directions above give the rows the signs of (7.21), so this is the thesis' Omega, whose third
+component is exactly 1).  It reproduces p of (7.23).  p and Gamma are singular on a1 = a2 (and
+a1 = a2 + pi), an artefact of the normalisation.  Singular shapes (erratum 18): (+-pi/2, -+pi/2),
 and (a, a) with cos a = -R/L when R <= L (for L = R the point (pi, pi)).
 
 Parameter set ``ch8_robot`` (Ch. 8, erratum 22): the real robot has R = 2L, here L = 0.5 and
@@ -86,7 +86,7 @@ DESCRIPTION = SystemDescription(
     parameter_sets={
         'ch8_robot': {'L': 0.5, 'R': 1.0, 'm': 1.0, 'j': 1.0, 'm_c': 0.5, 'j_c': 1.0 / 24.0},
     },
-    momentum_scaling=(sp.Integer(0), sp.Integer(0), sp.Integer(1)),
+    momentum_scaling=1 / sp.sin(a1 - a2),
     notes='Frame at the middle of the centre link (errata.md); I, IA per erratum 13; Table '
           '7.11 per errata 14-16; singular shapes per erratum 18; ch8_robot: R = 2L and a '
           'massive middle link (erratum 22).',

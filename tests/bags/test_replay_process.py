@@ -86,7 +86,8 @@ def listening(context: Any, topics: dict[str, Any]) -> Iterator[dict[str, list]]
 
 def run_replay(spawn: Callable[..., Any], wait_until: Callable[..., None],
                *args: str) -> Any:
-    proc = spawn([sys.executable, str(GAITCTL), 'replay', *args, '--delay', '1.5'])
+    proc = spawn([sys.executable, str(GAITCTL), 'replay', *args, '--delay', '0.5',
+                  '--wait-for-subscribers', '1'])
     wait_until(lambda: not proc.alive(), 30, what='replay to finish')
     assert proc.popen.returncode == 0, proc.output()
     return proc

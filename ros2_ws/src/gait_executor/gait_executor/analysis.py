@@ -108,6 +108,7 @@ def load_series(path: Path | str) -> Series:
         odom_t: list[float] = []
         odom: list[tuple[float, float, float]] = []
         exec_rows: list[tuple[float, float, int]] = []
+        executor_duration: float | None = None
         for message in bag.messages(present):
             t = (message.timestamp - out.start_ns) * 1e-9
             msg = bag.deserialize(message)
@@ -141,6 +142,10 @@ def load_series(path: Path | str) -> Series:
             elif message.topic == T_EXECUTOR:
                 exec_rows.append((t, float(msg.progress), int(msg.mode)))
                 out.executor_last = msg
+                if int(msg.mode) == MODE_RUNNING and float(getattr(msg, 'duration', 0.0)) > 0:
+                    executor_duration = float(msg.duration)
+    if out.trajectory_duration is None:
+        out.trajectory_duration = executor_duration  # ExecutorState.duration, if published
     out.cmd_t = np.array(cmd_t)
     out.cmd_q = {k: np.array(v) for k, v in cmd.items() if len(v) == len(cmd_t)}
     out.meas_t = {k: np.array(v[0]) for k, v in meas.items()}

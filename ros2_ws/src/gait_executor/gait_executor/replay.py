@@ -79,6 +79,10 @@ class ReplaySettings:
     clock_frequency: float = 100.0
     #: Wait this long after creating the publishers (DDS discovery) before the first message.
     delay: float = 0.5
+    #: Before the delay, wait (at most ``wait_timeout`` s) until every replayed topic has at
+    #: least this many subscribers.
+    wait_for_subscribers: int = 0
+    wait_timeout: float = 20.0
 
 
 @dataclass(frozen=True)
@@ -172,6 +176,12 @@ class Player:
         lateness: list[int] = []
         published = 0
         loops = 0
+        end = time.monotonic() + settings.wait_timeout
+        while settings.wait_for_subscribers and time.monotonic() < end and any(
+                p.get_subscription_count() < settings.wait_for_subscribers
+                for p in self.publishers.values()):
+            if stop.wait(0.02):
+                return self._stats(published, loops, lateness)
         if stop.wait(settings.delay):
             return self._stats(published, loops, lateness)
         topics = list(self.publishers)

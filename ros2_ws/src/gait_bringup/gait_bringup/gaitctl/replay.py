@@ -31,6 +31,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         metavar='HZ', help='publish /clock with the bag time (default 100 Hz)')
     parser.add_argument('-d', '--delay', type=float, default=0.5, metavar='S',
                         help='wait S seconds for discovery before the first message')
+    parser.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
+                        help='first wait (up to 20 s) until every replayed topic has N '
+                             'subscribers')
     parser.set_defaults(func=replay)
 
 
@@ -53,7 +56,7 @@ def replay(args: argparse.Namespace) -> int:
             topics=tuple(args.topics) if args.topics else None,
             remap=parse_remaps(args.remap), loop=args.loop, start=args.start,
             clock=args.clock is not None, clock_frequency=args.clock or 100.0,
-            delay=args.delay)
+            delay=args.delay, wait_for_subscribers=args.wait_for_subscribers)
         player = Player(node, settings)
         try:
             stats = player.play(stop)

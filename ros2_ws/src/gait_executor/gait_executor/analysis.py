@@ -3,7 +3,9 @@ Predicted versus measured: the analysis of a recorded gait experiment (no rclpy)
 
 From a bag of the suite's topics this computes, per gait cycle, the net fiber displacement
 the planner predicted (``GaitPrediction.net_displacement_per_cycle``, dissertation eqs
-6.1-6.5) and the one measured by odometry, ``g_k^{-1} g_{k+1}`` in SE(2) (the displacement
+6.1-6.5, from a ``/gait_planner/prediction`` topic or, failing that, the YAML of the bag's
+custom_data ``gait_suite/prediction``, see :func:`gait_executor.bag.update_custom_data`)
+and the one measured by odometry, ``g_k^{-1} g_{k+1}`` in SE(2) (the displacement
 from the cycle's start pose, expressed in the body frame at that pose: the thesis'
 "starting at the identity", Section 6.1); per joint, the tracking error between commanded
 (``/joint_commands``) and measured (``/joint_states``) positions; and the executor's timing
@@ -217,13 +219,37 @@ class AnalysisResult:
         return clean(asdict(self))
 
 
-def _request(custom: dict[str, str]) -> dict[str, Any]:
-    text = custom.get('gait_suite/gait_request', '')
+def _context(custom: dict[str, str], key: str) -> dict[str, Any]:
+    text = custom.get(key, '')
     try:
         data = yaml.safe_load(text) if text else None
     except yaml.YAMLError:
         return {}
     return data if isinstance(data, dict) else {}
+
+
+@dataclass(frozen=True)
+class _Prediction:
+    fiber_coordinates: tuple[str, ...]
+    net_displacement_per_cycle: tuple[float, ...]
+    net_displacement: tuple[float, ...]
+
+
+def _prediction(series: Series) -> _Prediction | None:
+    """Return the prediction: the prediction topic, else custom_data gait_suite/prediction."""
+    msg = series.prediction
+    if msg is not None:
+        return _Prediction(tuple(msg.fiber_coordinates),
+                           tuple(float(v) for v in msg.net_displacement_per_cycle),
+                           tuple(float(v) for v in msg.net_displacement))
+    data = _context(series.custom_data, 'gait_suite/prediction')
+    try:
+        per_cycle = tuple(float(v) for v in data['net_displacement_per_cycle'])
+        coords = tuple(str(c) for c in data.get('fiber_coordinates') or ('x', 'y', 'theta'))
+        net = tuple(float(v) for v in data.get('net_displacement') or ())
+    except (KeyError, TypeError, ValueError):
+        return None
+    return _Prediction(coords, per_cycle, net)
 
 
 def _relative_error(pred: np.ndarray, meas: np.ndarray, coords: Sequence[str]) -> float | None:
@@ -279,17 +305,19 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
         raise BagError(f'period must be > 0 s, got {period!r}.')
     series = load_series(path)
     warnings: list[str] = []
-    pred = series.prediction
+    pred = _prediction(series)
     coords = tuple(pred.fiber_coordinates) if pred is not None and len(
         pred.fiber_coordinates) else ('x', 'y', 'theta')
     per_cycle = np.array(pred.net_displacement_per_cycle, dtype=float) if pred is not None \
         else None
-    request = _request(series.custom_data)
+    request = _context(series.custom_data, 'gait_suite/gait_request')
     source = 'arguments'
     if cycles is None and int(request.get('cycles') or 0) >= 1:
         cycles, source = int(request['cycles']), 'gait_request'
     if cycles is None and pred is not None and per_cycle is not None and len(per_cycle):
-        k = int(np.argmax(np.abs(per_cycle)))
+        # theta adds up over cycles in SE(2) (x and y only for a fixed heading).
+        k = coords.index('theta') if 'theta' in coords and abs(
+            per_cycle[coords.index('theta')]) > 1e-9 else int(np.argmax(np.abs(per_cycle)))
         if abs(per_cycle[k]) > 1e-9 and len(pred.net_displacement) == len(per_cycle):
             cycles, source = max(1, round(pred.net_displacement[k] / per_cycle[k])), \
                 'prediction'

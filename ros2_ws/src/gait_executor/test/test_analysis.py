@@ -9,9 +9,11 @@ from pathlib import Path
 
 from gait_executor.analysis import analyze_bag, se2_relative
 from gait_executor.analysis_figures import analyze_to_dir
-from gait_executor.bag import BagError, BagWriter, default_message, suite_typestore
+from gait_executor.bag import (
+    BagError, BagWriter, default_message, suite_typestore, update_custom_data)
 import numpy as np
 import pytest
+import yaml
 
 STORE = suite_typestore()
 T0 = 1_700_000_000_000_000_000
@@ -53,7 +55,7 @@ def command(t: float) -> dict[str, float]:
     return {'j1': math.sin(t), 'j2': math.cos(2 * t)}
 
 
-def synth_bag(path: Path, *, request: bool = True) -> None:
+def synth_bag(path: Path, *, request: bool = True, prediction_topic: bool = True) -> None:
     """Write a bag of the suite topics for a 3-cycle experiment with known motion."""
     total = LEAD + CYCLES * PERIOD
     custom = {'gait_suite/gait_request': f'cycles: {CYCLES}\nperiod: {PERIOD}\n'} \
@@ -76,9 +78,10 @@ def synth_bag(path: Path, *, request: bool = True) -> None:
         net = (0.0, 0.0, 0.0)
         for _ in range(CYCLES):
             net = compose(net, D)
-        events.append((0.02, '/gait_planner/prediction', default_message(
-            'gait_interfaces/msg/GaitPrediction', fiber_coordinates=['x', 'y', 'theta'],
-            net_displacement_per_cycle=np.array(D), net_displacement=np.array(net))))
+        if prediction_topic:
+            events.append((0.02, '/gait_planner/prediction', default_message(
+                'gait_interfaces/msg/GaitPrediction', fiber_coordinates=['x', 'y', 'theta'],
+                net_displacement_per_cycle=np.array(D), net_displacement=np.array(net))))
         for i in range(int(9.0 * 20)):  # executor state at 20 Hz
             t = i / 20
             tau = t - T_EXEC0
@@ -153,6 +156,25 @@ def test_explicit_cycles_and_period_without_request(tmp_path: Path) -> None:
     assert any('period unknown' in w for w in fallback.warnings)
     with pytest.raises(BagError, match='cycles must be >= 1'):
         analyze_bag(path, cycles=0)
+
+
+def test_prediction_and_request_added_to_the_bag_afterwards(tmp_path: Path) -> None:
+    """The planner publishes no prediction topic: the demo stores it in custom_data."""
+    path = tmp_path / 'annotated'
+    synth_bag(path, request=False, prediction_topic=False)
+    assert analyze_bag(path).cycles[0].predicted == ()
+    net = (0.0, 0.0, 0.0)
+    for _ in range(CYCLES):
+        net = compose(net, D)
+    update_custom_data(path, {
+        'gait_suite/gait_request': yaml.safe_dump({'cycles': CYCLES, 'period': PERIOD}),
+        'gait_suite/prediction': yaml.safe_dump({
+            'fiber_coordinates': ['x', 'y', 'theta'],
+            'net_displacement_per_cycle': list(D), 'net_displacement': list(net)})})
+    result = analyze_bag(path)
+    assert [c.predicted for c in result.cycles] == [pytest.approx(D)] * CYCLES
+    assert [c.measured for c in result.cycles] == [pytest.approx(D, abs=TOL)] * CYCLES
+    assert result.predicted_net == pytest.approx(net)
 
 
 def test_se2_relative_against_complex_numbers() -> None:

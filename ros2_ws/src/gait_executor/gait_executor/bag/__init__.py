@@ -9,7 +9,7 @@ duration so that a killed recorder loses at most the file being written (see
 
 from .errors import BagError
 from .info import format_info
-from .metadata import FileInfo, load_metadata, REQUIRED_KEYS, TopicInfo
+from .metadata import FileInfo, load_metadata, REQUIRED_KEYS, TopicInfo, update_custom_data
 from .reader import BagMessage, BagReader
 from .recover import recover_bag, RecoverReport
 from .types import default_message, message_definition, suite_typestore
@@ -30,4 +30,5 @@ __all__ = [
     'message_definition',
     'recover_bag',
     'suite_typestore',
+    'update_custom_data',
 ]

@@ -31,6 +31,7 @@ __all__ = [
     'load_metadata',
     'qos_from_yaml',
     'qos_to_yaml',
+    'update_custom_data',
     'write_metadata',
 ]
 
@@ -183,3 +184,28 @@ def load_metadata(bag_dir: Path) -> dict[str, Any]:
         raise BagError(f'{str(path)!r} has unsupported version {info["version"]!r} '
                        f'(at most {VERSION}).')
     return info
+
+
+def update_custom_data(bag_dir: Path | str, entries: Mapping[str, str]) -> dict[str, str]:
+    """
+    Add or replace custom_data entries of a finished bag (the experiment context).
+
+    Use it to store what was only known after the recording started, e.g. the planner's
+    prediction (``gait_suite/prediction``) or the gait request (``gait_suite/gait_request``),
+    as YAML text. ``metadata.yaml`` is rewritten atomically; nothing else changes.
+
+    :returns: The bag's custom_data after the update.
+    :raises BagError: When ``bag_dir`` is not a bag or an entry is not string to string.
+    """
+    bag_dir = Path(bag_dir)
+    load_metadata(bag_dir)  # checks that it is a bag
+    for key, value in entries.items():
+        if not isinstance(key, str) or not isinstance(value, str):
+            raise BagError(f'custom_data entries must be strings, got {key!r}: {value!r}.')
+    content = yaml.safe_load((bag_dir / METADATA_FILE).read_text(encoding='utf-8'))
+    info = content['rosbag2_bagfile_information']
+    custom = dict(info.get('custom_data') or {})
+    custom.update(entries)
+    info['custom_data'] = custom
+    write_metadata(bag_dir, content)
+    return custom

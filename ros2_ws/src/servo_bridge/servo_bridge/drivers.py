@@ -10,8 +10,10 @@ calls them.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+import functools
 import math
+from typing import Any
 
 from .hardware_config import HardwareConfig, MotorChannel, ServoChannel
 from .mapping import (counts_to_rad, JointLimit, qpps_to_rad_per_s, qus_to_rad, rad_to_counts,
@@ -46,18 +48,20 @@ def maestro_acceleration_units(ch: ServoChannel, rad_per_s2: float) -> int:
     return max(1, min(255, units))
 
 
-def _many(decode_one, count: int, size: int):  # type: ignore[no-untyped-def]
-    """Return a decoder of ``count`` consecutive fixed-size replies."""
+def _sequence(decoders: Sequence[Callable[[bytes], DecodeResult[Any]]]
+              ) -> Callable[[bytes], DecodeResult[tuple[Any, ...]]]:
+    """Return a decoder of consecutive replies, one per decoder, in order."""
 
-    def decode(buf: bytes) -> DecodeResult[tuple]:  # type: ignore[type-arg]
-        if len(buf) < count * size:
-            return NeedMore(count * size - len(buf))
-        values = []
-        for i in range(count):
-            result = decode_one(buf[i * size:(i + 1) * size])
-            assert isinstance(result, Decoded)
-            values.append(result.frame)
-        return Decoded(tuple(values), count * size)
+    def decode(buf: bytes) -> DecodeResult[tuple[Any, ...]]:
+        frames = []
+        used = 0
+        for dec in decoders:
+            result = dec(buf[used:])
+            if isinstance(result, NeedMore):
+                return NeedMore(result.needed)
+            frames.append(result.frame)
+            used += result.consumed
+        return Decoded(tuple(frames), used)
 
     return decode
 
@@ -113,14 +117,27 @@ class MaestroDriver:
         """Hold: the targets become the measured positions (the servos stop there)."""
         transport.write(self.frame(positions))
 
-    def readback(self, transport: SerialTransport) -> Readback:
-        """Get Position of every channel in one write; replies read together."""
+    def readback_request(self) -> tuple[bytes, Callable[[bytes], DecodeResult[Any]]]:
+        """Return Get Position of every channel (one write) and the decoder of the replies."""
         request = b''.join(self._encode(maestro.GetPosition(ch.channel))
                            for ch in self.channels)
-        values = transport.request(request, _many(maestro.decode_position,
-                                                  len(self.channels), 2))
+        return request, _sequence([maestro.decode_position] * len(self.channels))
+
+    def to_readback(self, values: tuple[Any, ...]) -> Readback:
+        """Map the decoded positions (quarter-us) to joint angles."""
         return Readback(tuple(qus_to_rad(ch, v) for ch, v in zip(self.channels, values,
                                                                  strict=True)))
+
+    def readback(self, transport: SerialTransport) -> Readback:
+        """Get Position of every channel in one write; replies read together."""
+        request, decode = self.readback_request()
+        return self.to_readback(transport.request(request, decode))
+
+    def write_and_readback(self, transport: SerialTransport, positions: Sequence[float],
+                           velocities: Sequence[float], dt: float) -> Readback:
+        """Write the targets and the position requests in one write; read the replies."""
+        request, decode = self.readback_request()
+        return self.to_readback(transport.request(self.frame(positions) + request, decode))
 
     def poll_errors(self, transport: SerialTransport) -> int:
         """Get Errors; return 1 if the serial CRC error bit was set since the last call."""
@@ -160,13 +177,29 @@ class Ssc32Driver:
         """Hold: an untimed group move to the measured positions."""
         transport.write(self.frame(positions, None))
 
-    def readback(self, transport: SerialTransport) -> Readback:
-        """``QP`` every channel in one line; one byte per channel comes back."""
+    def readback_request(self) -> tuple[bytes, Callable[[bytes], DecodeResult[Any]]]:
+        """Return ``QP`` of every channel in one line and the decoder of the reply."""
         request = ssc32.encode_command(ssc32.QueryPulse(tuple(c.channel for c in self.channels)))
         n = len(self.channels)
-        pulses = transport.request(request, lambda b: ssc32.decode_pulses(b, n))
+        return request, lambda b: ssc32.decode_pulses(b, n)
+
+    def to_readback(self, pulses: tuple[int, ...]) -> Readback:
+        """Map the decoded pulse widths (us) to joint angles."""
         return Readback(tuple(us_to_rad(ch, us) for ch, us in zip(self.channels, pulses,
                                                                   strict=True)))
+
+    def readback(self, transport: SerialTransport) -> Readback:
+        """``QP`` every channel in one line; one byte per channel comes back."""
+        request, decode = self.readback_request()
+        return self.to_readback(transport.request(request, decode))
+
+    def write_and_readback(self, transport: SerialTransport, positions: Sequence[float],
+                           velocities: Sequence[float], dt: float) -> Readback:
+        """Write the group move and the ``QP`` line in one write; read the reply."""
+        time_ms = max(1, min(1000, round(dt * 1000))) if self.timed else None
+        request, decode = self.readback_request()
+        return self.to_readback(transport.request(self.frame(positions, time_ms) + request,
+                                                  decode))
 
     def poll_errors(self, transport: SerialTransport) -> int:
         """Return 0: the SSC-32 reports no errors."""
@@ -239,43 +272,69 @@ class RoboclawDriver:
         transport.write(data)
         self._acks(transport, len(by_address))
 
-    def _read(self, transport: SerialTransport, address: int, command: int) -> tuple[int, ...]:
-        values = transport.request(
-            roboclaw.encode_request(roboclaw.Request(address, command)),
-            lambda b: roboclaw.decode_reply(b, address, command))
-        assert isinstance(values, tuple)
-        return values
-
-    def readback(self, transport: SerialTransport) -> Readback:
-        """
-        Read encoders and speeds.
-
-        Both motors of an address: Read Encoder Counters (78) and Read ISpeeds (79); a single
-        motor: Read Encoder (16/17) and Read Speed (18/19).
-        """
-        counts: dict[tuple[int, int], int] = {}
-        speeds: dict[tuple[int, int], int] = {}
+    def _reads(self) -> list[tuple[int, int]]:
+        """Return the (address, command) reads of one read-back."""
+        reads = []
         for address in self.addresses:
             motors = [m.motor for m in self.motors if m.address == address]
             if len(motors) == 2:
-                enc = self._read(transport, address, roboclaw.CMD_READ_ENCODERS)
-                spd = self._read(transport, address, roboclaw.CMD_READ_ISPEEDS)
-                for motor in (1, 2):
-                    counts[address, motor] = enc[motor - 1]
-                    speeds[address, motor] = spd[motor - 1]
+                reads += [(address, roboclaw.CMD_READ_ENCODERS),
+                          (address, roboclaw.CMD_READ_ISPEEDS)]
             else:
-                motor = motors[0]
-                counts[address, motor] = self._read(
-                    transport, address, roboclaw.CMD_READ_ENCODER_M1 + motor - 1)[0]
-                speeds[address, motor] = self._read(
-                    transport, address, roboclaw.CMD_READ_SPEED_M1 + motor - 1)[0]
+                reads += [(address, roboclaw.CMD_READ_ENCODER_M1 + motors[0] - 1),
+                          (address, roboclaw.CMD_READ_SPEED_M1 + motors[0] - 1)]
+        return reads
+
+    def readback_request(self) -> tuple[bytes, Callable[[bytes], DecodeResult[Any]]]:
+        """
+        Return the read requests of one read-back (one write) and the decoder of the replies.
+
+        Both motors of an address: Read Encoder Counters (78) and Read ISpeeds (79); a single
+        motor: Read Encoder (16/17) and Read Speed (18/19). The controller answers in order.
+        """
+        reads = self._reads()
+        request = b''.join(roboclaw.encode_request(roboclaw.Request(a, c)) for a, c in reads)
+        decoders = [functools.partial(_reply, address=a, command=c) for a, c in reads]
+        return request, _sequence(decoders)
+
+    def to_readback(self, replies: tuple[Any, ...]) -> Readback:
+        """Map the decoded counts and speeds to joint angles and rates."""
+        counts: dict[tuple[int, int], int] = {}
+        speeds: dict[tuple[int, int], int] = {}
+        for (address, command), values in zip(self._reads(), replies, strict=True):
+            if command == roboclaw.CMD_READ_ENCODERS:
+                counts[address, 1], counts[address, 2] = values
+            elif command == roboclaw.CMD_READ_ISPEEDS:
+                speeds[address, 1], speeds[address, 2] = values
+            elif command in (roboclaw.CMD_READ_ENCODER_M1, roboclaw.CMD_READ_ENCODER_M2):
+                counts[address, command - roboclaw.CMD_READ_ENCODER_M1 + 1] = values[0]
+            else:
+                speeds[address, command - roboclaw.CMD_READ_SPEED_M1 + 1] = values[0]
         return Readback(
             tuple(counts_to_rad(m, counts[m.address, m.motor]) for m in self.motors),
             tuple(qpps_to_rad_per_s(m, speeds[m.address, m.motor]) for m in self.motors))
 
+    def readback(self, transport: SerialTransport) -> Readback:
+        """Read encoders and speeds of every motor in one write."""
+        request, decode = self.readback_request()
+        return self.to_readback(transport.request(request, decode))
+
+    def write_and_readback(self, transport: SerialTransport, positions: Sequence[float],
+                           velocities: Sequence[float], dt: float) -> Readback:
+        """Write the moves and the read requests in one write; read acks and replies."""
+        data, count = self.frame(positions)
+        request, decode = self.readback_request()
+        replies = transport.request(data + request,
+                                    _sequence([roboclaw.decode_ack] * count + [decode]))
+        return self.to_readback(replies[-1])
+
     def poll_errors(self, transport: SerialTransport) -> int:
         """Return 0: reply CRC errors are counted by the transport, nothing to poll."""
         return 0
+
+
+def _reply(buf: bytes, address: int, command: int) -> DecodeResult[Any]:
+    return roboclaw.decode_reply(buf, address, command)
 
 
 def make_driver(config: HardwareConfig,

@@ -270,6 +270,10 @@ class Driver(Protocol):
                       velocities: Sequence[float], dt: float) -> None:
         """Write one frame that moves every joint toward ``positions``."""
 
+    def write_and_readback(self, transport: SerialTransport, positions: Sequence[float],
+                           velocities: Sequence[float], dt: float) -> Readback:
+        """Write the frame and the read-back requests in one write; return the read-back."""
+
     def hold(self, transport: SerialTransport, positions: Sequence[float]) -> None:
         """Hold servos at ``positions`` / brake motors."""
 
@@ -503,6 +507,8 @@ class ControllerLink:
                     hold = hold or self._hold_request
                     self._hold_request = False
         now = self._clock()
+        readback_due = now >= next_readback
+        rb: Readback | None = None
         if hold:
             try:
                 self._do_hold(now, 'hold')
@@ -511,15 +517,16 @@ class ControllerLink:
                     self._hold_request = True
                 raise
         elif command is not None:
-            self._write(now, command)
+            rb = self._write(now, command, readback_due)
         elif (self._streaming and not self._tripped and not self._estopped
               and now - self._last_command > self.command_timeout):
             self._do_hold(now, 'watchdog')  # raises (and retries) if the link fails
             self._tripped = True
             self._watchdog_trips += 1
-        if now >= next_readback:
+        if readback_due:
             self._did_readback = True
-            rb = self.driver.readback(self.transport)
+            if rb is None:
+                rb = self.driver.readback(self.transport)
             with self._cond:
                 self._measured = rb
                 self._measured_stamp = self._clock()
@@ -533,7 +540,8 @@ class ControllerLink:
                 with self._cond:
                     self._device_crc += crc
 
-    def _write(self, now: float, command: tuple[tuple[float, ...], tuple[float, ...]]) -> None:
+    def _write(self, now: float, command: tuple[tuple[float, ...], tuple[float, ...]],
+               with_readback: bool = False) -> Readback | None:
         positions, velocities = command
         dt = now - self._last_write
         if (self.limiter.position is None or self._tripped
@@ -547,7 +555,10 @@ class ControllerLink:
         self._tripped = False
         with self._cond:
             self._commanded = tuple(limited)
+        if with_readback:
+            return self.driver.write_and_readback(self.transport, limited, velocities, dt)
         self.driver.write_targets(self.transport, limited, velocities, dt)
+        return None
 
     def _do_hold(self, now: float, why: str) -> None:
         if self._measured is not None and now - self._measured_stamp < 4 * self.readback_period:

@@ -99,6 +99,8 @@ class PtyEmulator:
 
     #: Name used in logs and by ``gaitctl emulate``.
     name = 'device'
+    #: Bytes taken from the pty per read (a UART receive FIFO), so pacing is byte-accurate.
+    FIFO = 64
 
     def __init__(self, *, baud: int = 115200, link: str | os.PathLike[str] | None = None,
                  faults: Faults | None = None, pace: bool = True, seed: int = 0) -> None:
@@ -116,6 +118,8 @@ class PtyEmulator:
         self._stop = threading.Event()
         self._present = threading.Event()
         self._rx = bytearray()
+        self._rx_times: deque[float] = deque()
+        self._tx: deque[tuple[float, bytes]] = deque()
         self._rx_clock = 0.0
         self._tx_clock = 0.0
         self._last_update = time.monotonic()
@@ -145,6 +149,8 @@ class PtyEmulator:
             tmp.symlink_to(self._slave_name)
             tmp.replace(self.link)
         self._rx.clear()
+        self._rx_times.clear()
+        self._tx.clear()
         self._present.set()
 
     def _close_pty(self) -> None:
@@ -221,11 +227,6 @@ class PtyEmulator:
     def _byte_time(self, n: int) -> float:
         return n * BITS_PER_BYTE / self.baud if self.pace else 0.0
 
-    def _sleep_until(self, t: float) -> None:
-        delay = t - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-
     def _advance(self) -> None:
         now = time.monotonic()
         dt = now - self._last_update
@@ -240,42 +241,69 @@ class PtyEmulator:
         """Apply a stall to the actuators (called every loop while stalled)."""
 
     def _run(self) -> None:
+        """
+        Serve the pty as a full-duplex UART at ``baud``.
+
+        Every byte from the host gets an arrival time on the receive line (back to back at
+        10 bits per byte, never before it was written); a command is handled when its last
+        byte has arrived. A reply is queued on the transmit line, which runs independently,
+        and written to the pty when its last byte would have been sent.
+        """
         while not self._stop.is_set():
             self._advance()
+            now = time.monotonic()
+            self._flush_tx(now)
+            next_rx = self._process(now)
             master = self._master
             if master < 0:
+                self._rx.clear()
+                self._rx_times.clear()
+                self._tx.clear()
                 time.sleep(0.005)
+                continue
+            events = [t for t in (next_rx, self._tx[0][0] if self._tx else None)
+                      if t is not None]
+            timeout = max(0.0, min([now + 0.003, *events]) - now)
+            # Read only as far ahead as a receive FIFO: back-pressure on the writer.
+            room = self._rx_clock - now < self.FIFO * self._byte_time(1)
+            if not room:
+                time.sleep(timeout)
                 continue
             try:
-                ready, _, _ = select.select([master], [], [], 0.003)
+                ready, _, _ = select.select([master], [], [], timeout)
             except (OSError, ValueError):
                 continue
-            if not ready:
-                continue
-            with self.lock:
-                if self._master != master:  # vanished meanwhile
-                    continue
-                try:
-                    chunk = os.read(master, 4096)
-                except BlockingIOError:
-                    continue
-                except OSError as exc:
-                    if exc.errno != errno.EIO:  # EIO: no slave open at the moment
-                        raise
-                    chunk = b''
-            if not chunk:
-                time.sleep(0.005)
-                continue
-            now = time.monotonic()
-            self._rx_clock = max(self._rx_clock, now) + self._byte_time(len(chunk))
-            if self.faults.rx_drop_rate:
-                chunk = bytes(b for b in chunk if self._rng.random() >= self.faults.rx_drop_rate)
-            self.bytes_in += len(chunk)
-            self._sleep_until(self._rx_clock)
-            self._rx.extend(chunk)
-            self._process()
+            if ready:
+                self._read(master)
 
-    def _process(self) -> None:
+    def _read(self, master: int) -> None:
+        with self.lock:
+            if self._master != master:  # vanished meanwhile
+                return
+            try:
+                chunk = os.read(master, self.FIFO)
+            except BlockingIOError:
+                return
+            except OSError as exc:
+                if exc.errno != errno.EIO:  # EIO: no slave open at the moment
+                    raise
+                chunk = b''
+        if not chunk:
+            time.sleep(0.005)
+            return
+        now = time.monotonic()
+        bt = self._byte_time(1)
+        start = max(self._rx_clock, now - bt)
+        if self.faults.rx_drop_rate:
+            chunk = bytes(b for b in chunk if self._rng.random() >= self.faults.rx_drop_rate)
+        for i in range(len(chunk)):
+            self._rx_times.append(start + (i + 1) * bt)
+        self._rx_clock = start + len(chunk) * bt
+        self._rx.extend(chunk)
+        self.bytes_in += len(chunk)
+
+    def _process(self, now: float) -> float | None:
+        """Handle every command that has fully arrived; return when the next one will."""
         while self._rx:
             try:
                 result = self.decode(bytes(self._rx))
@@ -284,24 +312,33 @@ class PtyEmulator:
                 if 'CRC' in str(exc):
                     self.crc_errors += 1
                 self.on_protocol_error(exc)
-                del self._rx[:exc.skip]
+                self._drop_rx(exc.skip)
                 continue
             if not isinstance(result, Decoded):
-                return
-            del self._rx[:result.consumed]
+                return None
+            due = self._rx_times[result.consumed - 1]
+            if due > now:
+                return due
+            self._drop_rx(result.consumed)
             self._advance()
-            now = time.monotonic()
+            handled = time.monotonic()
             with self.lock:
                 self.frames += 1
-                self.log.append((now, result.frame))
-                reply = self.handle(result.frame, now)
+                self.log.append((handled, result.frame))
+                reply = self.handle(result.frame, handled)
             if reply:
-                self._send(reply)
+                self._queue_reply(reply, handled)
+        return None
+
+    def _drop_rx(self, count: int) -> None:
+        del self._rx[:count]
+        for _ in range(min(count, len(self._rx_times))):
+            self._rx_times.popleft()
 
     def on_protocol_error(self, exc: ProtocolError) -> None:
         """Record that a command could not be decoded (e.g. set an error bit)."""
 
-    def _send(self, reply: bytes) -> None:
+    def _queue_reply(self, reply: bytes, now: float) -> None:
         f = self.faults
         if f.mute:
             return
@@ -313,13 +350,18 @@ class PtyEmulator:
             reply = bytes(data)
         if f.drop_rate:
             reply = bytes(b for b in reply if self._rng.random() >= f.drop_rate)
-        if f.reply_delay:
-            time.sleep(f.reply_delay)
-        self._tx_clock = max(self._tx_clock, time.monotonic()) + self._byte_time(len(reply))
-        self._sleep_until(self._tx_clock)
-        with self.lock:
-            if self._master < 0 or not reply:
-                return
-            with contextlib.suppress(BlockingIOError, OSError):
-                os.write(self._master, reply)
-                self.bytes_out += len(reply)
+        if not reply:
+            return
+        start = max(self._tx_clock, now + f.reply_delay)
+        self._tx_clock = start + self._byte_time(len(reply))
+        self._tx.append((self._tx_clock, reply))
+
+    def _flush_tx(self, now: float) -> None:
+        while self._tx and self._tx[0][0] <= now:
+            _, data = self._tx.popleft()
+            with self.lock:
+                if self._master < 0:
+                    continue
+                with contextlib.suppress(BlockingIOError, OSError):
+                    os.write(self._master, data)
+                    self.bytes_out += len(data)

@@ -17,9 +17,12 @@ through the executor's ``progress`` (``tau = progress * T``, ``T`` the trajector
 the trajectory starts with an approach of ``T - cycles * period`` seconds (the planner's
 ``PlanGait`` trajectory: approach, then the cycles), so cycle ``k`` spans
 ``tau in [approach + k*period, approach + (k+1)*period]``. ``cycles`` and ``period`` come from
-the arguments, else from the bag's custom_data ``gait_suite/gait_request``; ``cycles`` falls
-back to ``net_displacement / net_displacement_per_cycle`` of the prediction, and without a
-period the execution is split into equal cycles with no approach.
+the arguments, else from the YAML of the bag's custom_data ``gait_suite/gait_request``;
+without them the execution is analysed as one cycle (a warning says so), and without a
+period it is split into equal cycles with no approach. The net over the cycles compares the
+per-cycle prediction composed ``cycles`` times in the fiber group with the odometry from the
+first cycle's start to the last one's end; the prediction's ``net_displacement`` (from the
+trajectory start, approach included) is compared with the odometry over the whole execution.
 """
 
 from __future__ import annotations
@@ -43,6 +46,7 @@ __all__ = [
     'Series',
     'analyze_bag',
     'load_series',
+    'se2_compose_coords',
     'se2_relative',
 ]
 
@@ -193,12 +197,19 @@ class AnalysisResult:
     duration: float
     fiber_coordinates: tuple[str, ...]
     cycles: tuple[CycleResult, ...]
+    #: Net displacement over the cycles (first cycle start to last cycle end): predicted as
+    #: the per-cycle prediction composed ``cycles`` times, measured from odometry.
     predicted_net: tuple[float, ...] | None
     measured_net: tuple[float, ...] | None
     net_difference: tuple[float, ...] | None
-    #: ``|measured - predicted| / |predicted|`` over the translation (x, y) components, or
-    #: the rotation when there is no translation; None without both.
+    #: ``|measured - predicted| / |predicted|`` of the net over the cycles, on the
+    #: translation (x, y) components, or all of them without translation; None without both.
     net_relative_error: float | None
+    #: Over the whole execution, approach included: the planner's ``net_displacement``
+    #: and the odometry from the execution start to its end.
+    predicted_execution_net: tuple[float, ...] | None
+    measured_execution_net: tuple[float, ...] | None
+    execution_difference: tuple[float, ...] | None
     joints: tuple[JointTracking, ...]
     executor: dict[str, float]
     command_intervals: dict[str, float]
@@ -308,41 +319,40 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
     pred = _prediction(series)
     coords = tuple(pred.fiber_coordinates) if pred is not None and len(
         pred.fiber_coordinates) else ('x', 'y', 'theta')
-    per_cycle = np.array(pred.net_displacement_per_cycle, dtype=float) if pred is not None \
-        else None
+    per_cycle = tuple(pred.net_displacement_per_cycle) if pred is not None else ()
     request = _context(series.custom_data, 'gait_suite/gait_request')
     source = 'arguments'
     if cycles is None and int(request.get('cycles') or 0) >= 1:
         cycles, source = int(request['cycles']), 'gait_request'
-    if cycles is None and pred is not None and per_cycle is not None and len(per_cycle):
-        # theta adds up over cycles in SE(2) (x and y only for a fixed heading).
-        k = coords.index('theta') if 'theta' in coords and abs(
-            per_cycle[coords.index('theta')]) > 1e-9 else int(np.argmax(np.abs(per_cycle)))
-        if abs(per_cycle[k]) > 1e-9 and len(pred.net_displacement) == len(per_cycle):
-            cycles, source = max(1, round(pred.net_displacement[k] / per_cycle[k])), \
-                'prediction'
     if cycles is None:
         cycles, source = 1, 'default'
-        warnings.append('number of cycles unknown: analysed as one cycle')
+        warnings.append('number of cycles unknown (give cycles, or store gait_suite/'
+                        'gait_request in the bag): analysed as one cycle')
     if period is None and float(request.get('period') or 0.0) > 0:
         period = float(request['period'])
     total = series.trajectory_duration
     if approach is None:
         approach = max(0.0, total - cycles * period) if total and period else 0.0
-    window = _window(series)
     cycle_results: list[CycleResult] = []
+    execution: tuple[float, float] | None = None
+    window = _window(series)
+    if window is not None and window[1][0] > 0 and total:
+        # The first state sample came after the start: extrapolate to progress 0.
+        wt, wp = window
+        window = (np.concatenate([[wt[0] - wp[0] * total], wt]), np.concatenate([[0.0], wp]))
     if window is None:
         warnings.append('no execution found (no executor state, no joint commands)')
     else:
         wt, wp = window
+        if wp[-1] >= 1.0 - 1e-9:
+            execution = (float(wt[0]), float(np.interp(1.0, wp, wt)))
         if total and period:
             fractions = [(approach + k * period) / total for k in range(cycles + 1)]
         else:
             if period is None:
                 warnings.append('cycle period unknown: execution split into equal cycles')
-            fractions = [approach / total if total else 0.0] if approach else [0.0]
-            span = 1.0 - fractions[0]
-            fractions = [fractions[0] + span * k / cycles for k in range(cycles + 1)]
+            first = approach / total if total and approach else 0.0
+            fractions = [first + (1.0 - first) * k / cycles for k in range(cycles + 1)]
         times = [float(np.interp(f, wp, wt)) if f <= wp[-1] + 1e-9 else math.nan
                  for f in fractions]
         for k in range(cycles):
@@ -351,32 +361,66 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
                 warnings.append(f'cycle {k + 1} not completed in the recording')
                 break
             meas = _measured(series, t0, t1, coords)
-            pk = tuple(float(v) for v in per_cycle) if per_cycle is not None else ()
-            diff = tuple(float(m - p) for m, p in zip(meas, pk, strict=False)) \
-                if meas is not None and pk else None
-            cycle_results.append(CycleResult(k + 1, t0, t1, pk,
-                                             tuple(float(v) for v in meas)
-                                             if meas is not None else None, diff))
+            cycle_results.append(CycleResult(
+                k + 1, t0, t1, per_cycle, _tuple(meas), _diff(meas, per_cycle)))
     if not len(series.odom_t):
         warnings.append('no odometry (/odom) in the bag: measured displacement unavailable')
-    predicted_net = tuple(float(v) for v in pred.net_displacement) if pred is not None \
-        and len(pred.net_displacement) else None
+    predicted_net = None
+    if per_cycle and len(per_cycle) == len(coords):
+        net = np.zeros(len(coords))
+        for _ in range(cycles):
+            net = se2_compose_coords(net, per_cycle, coords)
+        predicted_net = _tuple(net)
     measured_net = None
     if cycle_results and cycle_results[-1].index == cycles:
-        meas = _measured(series, cycle_results[0].t_start, cycle_results[-1].t_end, coords)
-        measured_net = tuple(float(v) for v in meas) if meas is not None else None
-    net_diff = rel = None
+        measured_net = _tuple(_measured(series, cycle_results[0].t_start,
+                                        cycle_results[-1].t_end, coords))
+    rel = None
     if predicted_net is not None and measured_net is not None:
-        net_diff = tuple(m - p for m, p in zip(measured_net, predicted_net, strict=False))
         rel = _relative_error(np.array(predicted_net), np.array(measured_net), coords)
+    predicted_exec = tuple(pred.net_displacement) if pred is not None and len(
+        pred.net_displacement) else None
+    measured_exec = _tuple(_measured(series, *execution, coords)) if execution else None
     stamps = [a[-1] for a in (series.cmd_t, series.odom_t, series.exec_t) if len(a)]
-    duration = float(max(stamps)) if stamps else 0.0
     return AnalysisResult(
-        bag=str(path), duration=duration, fiber_coordinates=coords,
-        cycles=tuple(cycle_results), predicted_net=predicted_net, measured_net=measured_net,
-        net_difference=net_diff, net_relative_error=rel, joints=tuple(_tracking(series)),
-        executor=_executor_stats(series), command_intervals=_intervals(series.cmd_t),
-        cycle_source=source, warnings=tuple(warnings))
+        bag=str(path), duration=float(max(stamps)) if stamps else 0.0,
+        fiber_coordinates=coords, cycles=tuple(cycle_results), predicted_net=predicted_net,
+        measured_net=measured_net, net_difference=_diff(measured_net, predicted_net or ()),
+        net_relative_error=rel, predicted_execution_net=predicted_exec,
+        measured_execution_net=measured_exec,
+        execution_difference=_diff(measured_exec, predicted_exec or ()),
+        joints=tuple(_tracking(series)), executor=_executor_stats(series),
+        command_intervals=_intervals(series.cmd_t), cycle_source=source,
+        warnings=tuple(warnings))
+
+
+def _tuple(values: Any) -> tuple[float, ...] | None:
+    return None if values is None else tuple(float(v) for v in values)
+
+
+def _diff(measured: Any, predicted: Sequence[float]) -> tuple[float, ...] | None:
+    if measured is None or not len(predicted) or len(measured) != len(predicted):
+        return None
+    return tuple(float(m - p) for m, p in zip(measured, predicted, strict=True))
+
+
+def se2_compose_coords(g: Sequence[float], h: Sequence[float],
+                       coords: Sequence[str]) -> np.ndarray:
+    """
+    Return the product ``g h`` of two fiber displacements named by ``coords``.
+
+    For SE(2) coordinates (x, y, theta): ``(x_g, y_g) + R(theta_g) (x_h, y_h)``,
+    ``theta_g + theta_h``; coordinates other than x, y, theta add up (SO(2), R^n).
+    """
+    gd, hd = dict(zip(coords, g, strict=True)), dict(zip(coords, h, strict=True))
+    th = gd.get('theta', 0.0)
+    c, s = math.cos(th), math.sin(th)
+    hx, hy = hd.get('x', 0.0), hd.get('y', 0.0)
+    out = {k: gd[k] + hd[k] for k in coords}
+    if 'x' in gd or 'y' in gd:
+        out['x'] = gd.get('x', 0.0) + c * hx - s * hy
+        out['y'] = gd.get('y', 0.0) + s * hx + c * hy
+    return np.array([out[k] for k in coords])
 
 
 def _tracking(series: Series) -> list[JointTracking]:

@@ -78,10 +78,11 @@ def synth_bag(path: Path, *, request: bool = True, prediction_topic: bool = True
         net = (0.0, 0.0, 0.0)
         for _ in range(CYCLES):
             net = compose(net, D)
+        whole = compose(APPROACH, net)  # the planner's net: from the start, approach included
         if prediction_topic:
             events.append((0.02, '/gait_planner/prediction', default_message(
                 'gait_interfaces/msg/GaitPrediction', fiber_coordinates=['x', 'y', 'theta'],
-                net_displacement_per_cycle=np.array(D), net_displacement=np.array(net))))
+                net_displacement_per_cycle=np.array(D), net_displacement=np.array(whole))))
         for i in range(int(9.0 * 20)):  # executor state at 20 Hz
             t = i / 20
             tau = t - T_EXEC0
@@ -132,7 +133,12 @@ def test_recovers_the_known_displacement_per_cycle(bag_dir: Path) -> None:
     for _ in range(CYCLES):
         net = compose(net, D)
     assert result.measured_net == pytest.approx(net, abs=2 * TOL)
+    assert result.predicted_net == pytest.approx(net)
     assert result.net_relative_error < 0.01
+    # Whole execution (approach included): the prediction's net vs odometry over it.
+    whole = compose(APPROACH, net)
+    assert result.predicted_execution_net == pytest.approx(whole)
+    assert result.measured_execution_net == pytest.approx(whole, abs=2 * TOL)
 
 
 def test_joint_tracking_and_timing(bag_dir: Path) -> None:
@@ -151,9 +157,12 @@ def test_explicit_cycles_and_period_without_request(tmp_path: Path) -> None:
     synth_bag(path, request=False)
     result = analyze_bag(path, cycles=CYCLES, period=PERIOD)
     assert [c.measured for c in result.cycles] == [pytest.approx(D, abs=TOL)] * CYCLES
-    fallback = analyze_bag(path)  # cycles from the prediction, period unknown
-    assert fallback.cycle_source == 'prediction' and len(fallback.cycles) == CYCLES
-    assert any('period unknown' in w for w in fallback.warnings)
+    fallback = analyze_bag(path)  # neither cycles nor period known: one cycle, a warning
+    assert fallback.cycle_source == 'default' and len(fallback.cycles) == 1
+    assert any('cycles unknown' in w for w in fallback.warnings)
+    equal = analyze_bag(path, cycles=CYCLES)  # period unknown: equal cycles, no approach
+    assert len(equal.cycles) == CYCLES
+    assert any('period unknown' in w for w in equal.warnings)
     with pytest.raises(BagError, match='cycles must be >= 1'):
         analyze_bag(path, cycles=0)
 
@@ -170,11 +179,14 @@ def test_prediction_and_request_added_to_the_bag_afterwards(tmp_path: Path) -> N
         'gait_suite/gait_request': yaml.safe_dump({'cycles': CYCLES, 'period': PERIOD}),
         'gait_suite/prediction': yaml.safe_dump({
             'fiber_coordinates': ['x', 'y', 'theta'],
-            'net_displacement_per_cycle': list(D), 'net_displacement': list(net)})})
+            'net_displacement_per_cycle': list(D),
+            'net_displacement': list(compose(APPROACH, net))})})
     result = analyze_bag(path)
     assert [c.predicted for c in result.cycles] == [pytest.approx(D)] * CYCLES
     assert [c.measured for c in result.cycles] == [pytest.approx(D, abs=TOL)] * CYCLES
     assert result.predicted_net == pytest.approx(net)
+    assert result.measured_execution_net == pytest.approx(result.predicted_execution_net,
+                                                          abs=2 * TOL)
 
 
 def test_se2_relative_against_complex_numbers() -> None:

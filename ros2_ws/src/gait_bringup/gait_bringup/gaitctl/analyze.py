@@ -46,10 +46,16 @@ def format_table(summary: dict[str, Any]) -> str:
         lines.append(f'{c["index"]:>5}  {_vec(c["predicted"]):<30} {_vec(c["measured"]):<30} '
                      f'{_vec(c["difference"])}')
     lines.append(f'{"net":>5}  {_vec(summary["predicted_net"]):<30} '
-                 f'{_vec(summary["measured_net"]):<30} {_vec(summary["net_difference"])}')
+                 f'{_vec(summary["measured_net"]):<30} {_vec(summary["net_difference"])}   '
+                 '(over the cycles)')
+    if summary['predicted_execution_net'] is not None or summary['measured_execution_net']:
+        lines.append(f'{"all":>5}  {_vec(summary["predicted_execution_net"]):<30} '
+                     f'{_vec(summary["measured_execution_net"]):<30} '
+                     f'{_vec(summary["execution_difference"])}   (whole execution, approach '
+                     'included)')
     if summary['net_relative_error'] is not None:
         error = 100 * summary['net_relative_error']
-        lines.append(f'relative error of the net motion: {error:.2f} %')
+        lines.append(f'relative error of the net motion over the cycles: {error:.2f} %')
     if summary['joints']:
         lines.append('joint tracking (measured - commanded): ' + '; '.join(
             f'{j["name"]} rms {j["rms"]:.4f} max {j["max"]:.4f}' for j in summary['joints']))

@@ -172,6 +172,9 @@ def test_mcap_channels_carry_qos_and_hash_like_rosbag2(tmp_path: Path) -> None:
     assert meta['topic_type_hash'].startswith('RIHS01_')
     assert scan.schemas[channel.schema_id].encoding == 'ros2msg'
     assert 'JointTrajectoryPoint[] points' in scan.schemas[channel.schema_id].data.decode()
+    # Like rosbag2's MCAP plugin, each file carries the bag metadata in a 'rosbag2' record.
+    embedded = yaml.safe_load(scan.metadata['rosbag2']['serialized_metadata'])
+    assert embedded['version'] == 9 and embedded['relative_file_paths'] == ['bag_0.mcap']
 
 
 def test_split_duration_bounds_every_file(tmp_path: Path) -> None:

@@ -20,6 +20,7 @@ from types import TracebackType
 
 from rosbags.interfaces import Qos
 from rosbags.typesys.store import Typestore
+import yaml
 
 from .errors import BagError
 from .mcap import McapChannel, McapFileWriter, McapSchema
@@ -213,14 +214,20 @@ class BagWriter:
         file, self._file = self._file, None
         if file is None:
             return
-        file.add_metadata(CUSTOM_DATA_RECORD, self.custom_data)
-        file.close(fsync=self.fsync)
         counts = tuple((self._topics[cid - 1].name, n)
                        for cid, n in sorted(file.channel_counts.items()) if n)
         start = file.start_time if file.start_time is not None else (self._file_start or 0)
         end = file.end_time if file.end_time is not None else start
-        self._files.append(FileInfo(file.path.name, start, end - start, file.message_count,
-                                    counts))
+        info = FileInfo(file.path.name, start, end - start, file.message_count, counts)
+        file.add_metadata(CUSTOM_DATA_RECORD, self.custom_data)
+        # As rosbag2's MCAP plugin does: the bag's metadata so far, in the file itself.
+        serialized = build_metadata(self._topics, [*self._files, info],
+                                    custom_data=self.custom_data)
+        file.add_metadata('rosbag2', {'serialized_metadata': yaml.safe_dump(
+            serialized['rosbag2_bagfile_information'], default_flow_style=False,
+            sort_keys=False)})
+        file.close(fsync=self.fsync)
+        self._files.append(info)
         self._write_metadata()
 
     def _write_metadata(self) -> None:

@@ -53,6 +53,7 @@ KNOWN_SYSTEMS: tuple[str, ...] = (
     'floating_snake', 'rr_pivot', 'pivoting_snake', 'kinematic_snake', 'trikke',
     'snakeboard', 'vi_snakeboard', 'four_link_snake')
 
+_PARSED: dict[tuple[str, str], RobotConfig] = {}
 _TOP_KEYS = frozenset({'robot', 'description', 'system', 'parameter_set', 'parameters',
                        'joints', 'planner', 'hardware'})
 _JOINT_KEYS = frozenset({'name', 'base_variable', 'scale', 'offset', 'direction', 'limits'})
@@ -214,15 +215,24 @@ def load_robot(robot_id_or_path: str | os.PathLike[str]) -> RobotConfig:
     else:
         path = robot_path(text)
     try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise RobotConfigError(f'{path}: not valid YAML: {exc}') from exc
+        text = path.read_text()
     except OSError as exc:
         raise RobotConfigError(f'{path}: cannot read: {exc}') from exc
+    key = (str(path), text)  # keyed by content: an edited file is parsed again
+    cached = _PARSED.get(key)
+    if cached is not None:
+        return cached
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise RobotConfigError(f'{path}: not valid YAML: {exc}') from exc
     config = parse_robot(data, path=path)
     if config.robot != path.stem:
         raise RobotConfigError(
             f'robot: must equal the file stem {path.stem!r}, got {config.robot!r}.')
+    if len(_PARSED) > 64:
+        _PARSED.clear()
+    _PARSED[key] = config
     return config
 
 

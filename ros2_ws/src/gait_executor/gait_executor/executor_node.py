@@ -171,7 +171,11 @@ class ExecutorNode(Node):
             publish = self._have_state or self._accepted > 0
         if publish:
             msg = JointState()
-            msg.header.stamp = self.get_clock().now().to_msg()
+            # Stamped with the instant the command was sampled for (the tick's deadline on
+            # the ROS clock), so a consumer can rebuild the command signal without jitter.
+            ns = round(now * 1e9)
+            msg.header.stamp.sec = ns // 1_000_000_000
+            msg.header.stamp.nanosec = ns % 1_000_000_000
             msg.name = list(self.sampler.joint_names)
             msg.position = state.positions.tolist()
             msg.velocity = state.velocities.tolist()

@@ -242,8 +242,12 @@ def _specs(system: str) -> tuple[Any, ...]:
 
 
 def _simulate(model: Any, gait: Any, key: Any) -> Any:
-    """Simulate one cycle from rest at the identity (cached: the net motion per cycle does
-    not depend on the period, the reduced equations being invariant under time scaling)."""
+    """
+    Simulate one cycle from rest at the identity (cached).
+
+    The net motion per cycle does not depend on the period: the reduced equations are
+    invariant under time scaling when rho starts at 0.
+    """
     full_key = (model.system_id, tuple(sorted(model.parameters.items())), key)
     with _LOCK:
         result = _SIMULATIONS.get(full_key)
@@ -387,8 +391,11 @@ def _select_gait(request: PlanRequest, target: _Target, model: Any,
 
 
 def _scaled(model: Any, gait: Any, key: Any, scale: float) -> Any:
-    """Return the gait at period 2*pi and amplitude ``scale`` (cached: rebuilding an
-    expression gait recompiles its expressions)."""
+    """
+    Return the gait at period 2*pi and amplitude ``scale``.
+
+    Cached: rebuilding an expression gait recompiles its expressions.
+    """
     if scale == 1.0 and abs(float(gait.period) - 2 * math.pi) < 1e-12:
         return gait
     full_key = (model.system_id, key, scale)

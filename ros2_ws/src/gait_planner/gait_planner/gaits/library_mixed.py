@@ -3,23 +3,29 @@ Library gaits of the mixed systems (7.4.1, 7.4.2, Ch. 8) and the four-link snake
 
 Reconstructions (marked so in the library) and how they were designed:
 
-- Snakeboard PK phi1-phi3 (Table 7.8: vertices only in Fig. 7.25; errata 11). rho_dot =
+- Snakeboard PK phi1-phi3 (Table 7.8: vertices only in Fig. 7.25; erratum 11). rho_dot =
   J_r cos(a1) a1_dot a2_dot (erratum 7) vanishes when one base variable is held, so every
   rectilinear polygon (edges alternately along a1 and a2) is an exact integral curve of the
-  rho = 0 distribution. Along an a1 edge nothing moves (A^i_1 = 0); along an a2 edge the body
-  moves by exp(-A_2(a1) da2). phi1: the rectangle |a1| <= pi/4 of the thesis; phi3: two
-  rectangles on either side of a1 = 0, traversed in opposite senses (a figure-eight made of
-  straight edges), so the part even in a1 cancels and the odd part adds; phi2: a y-motion by
-  the commutator of rotating and translating edges, as the thesis explains y motion on SE(2).
+  rho = 0 distribution. phi1: the rectangle |a1| <= pi/4 of the thesis; phi3: two rectangles
+  on either side of a1 = 0 traversed in opposite senses (F1 even and F3 odd in a1); phi2: a
+  y motion by the commutator of rotating and translating loops, as the thesis explains y
+  motion on SE(2).
 - VI snakeboard PK phi1-phi3 (Table 7.12: vertices only in Fig. 7.34; erratum 20): closed
-  integral curves of the rho = 0 directions (KinematicGait) with the symmetry of the stated
-  purpose.
-- VI snakeboard PD phi1-phi3 (Table 7.13 missing; erratum 20): zero-area curves (retraced
-  arcs) with the symmetry rules of Section 6.2.2: PD phi1 is the Ch. 8 PD gait
-  (Table 8.1 row 1, a line through the origin), PD phi2 a retraced segment across
-  a1 = -a2 ... (see each entry).
-- Ch. 8 robot gaits (Table 8.1, errata 22-24), with the 'ch8_robot' parameter set.
-- Four-link snake phi1, phi2 (Table 9.1 empty; erratum 11).
+  rho = 0 integral curves (:class:`KinematicGait`; near the origin they are the nearly
+  diagonal curves of Fig. 7.34). phi1: a loop about the origin (symmetric about both
+  diagonals: F2, F3 cancel); phi2/phi3: figure-eights of two loops mirrored across
+  a1 = -a2 / a1 = a2 with opposite senses (errata 17: F2 odd about a1 = -a2, F3 odd about
+  a1 = a2).
+- VI snakeboard PD phi1-phi3 (Table 7.13 body missing; erratum 20): zero-area retraced curves
+  by the rules of Section 6.2.2; G1 is even about both symmetry lines, so the x part of
+  I_DYN cannot be cancelled by symmetry and PD phi2/phi3 move along x as well.
+- Ch. 8 robot gaits (Table 8.1, errata 22-24) with the 'ch8_robot' parameter set: row 1 as
+  printed, row 2 as the exact rho = 0 loops of PK phi2 (the thesis used the straight-line
+  polygon through their corners), row 3 = KD phi3 with erratum 19, and an Essboard-like thin
+  loop about a1 = a2 (Fig. 8.10 gives no formula; erratum 24).
+- Four-link snake phi1, phi2 (Table 9.1 empty; erratum 11): a small circle in the positive
+  regions of the three height functions, and a figure-eight through the origin (the common
+  zero of all F_3^{jk}) whose loops lie in regions of opposite sign.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ import math
 
 from gait_planner.errors import GaitError
 from gait_planner.gaits.base import ExpressionGait
+from gait_planner.gaits.kinematic import KinematicGait
 from gait_planner.gaits.library import Claim, GaitSpec
 from gait_planner.gaits.piecewise import PolygonGait
 
@@ -144,12 +151,111 @@ def _vi_snakeboard() -> list[GaitSpec]:
                                            f'(-pi/3*sin(2*t) + pi/3*sin(t)){s2}'),
                        'loops straddle a1 = -a2'),
                  expected='fails: erratum 19 (moves along y, does not rotate)'),
-        GaitSpec(sid, 'PD_phi1', 'line through the origin traversed back and forth',
+    *_vi_pk(), *_vi_pd(), *_ch8()]
+
+
+def _vi_pk() -> list[GaitSpec]:
+    sid = 'vi_snakeboard'
+    r2 = math.sqrt(2.0)
+    d, a = 0.6, 0.3
+    diag = ((-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (1.0, 1.0))
+
+    def kin(name: str, loops: tuple, description: str) -> KinematicGait:
+        return KinematicGait(name=name, system_id=sid, loops=loops, description=description)
+
+    def eight(h1: tuple, h2: tuple, s: float) -> tuple:
+        return (((0.0, 0.0), h1, (s, s)), ((0.0, 0.0), h2, (s, s)))
+
+    return [
+        GaitSpec(sid, 'PK_phi1', 'closed rho = 0 integral curve about the origin (diamond)',
+                 Claim('x', 0, ('y', 'theta'), 0.01, 'zeta', 'kinematic',
+                       text='envelopes volume solely under F1; a small motion along x'),
+                 'Table 7.12 row 1 (vertices in Fig. 7.34 only)', True, ('20',),
+                 kin('PK_phi1', (((d, 0.0), diag, (d * r2, d * r2)),),
+                     'four integral-curve legs through (+-0.6, 0), (0, +-0.6)')),
+        GaitSpec(sid, 'PK_phi2', 'figure-eight of two rho = 0 loops mirrored across a1 = -a2',
+                 Claim('y', 0, ('x', 'theta'), 1e-6, 'zeta', 'kinematic',
+                       text='envelopes volume only under F2 (odd about a1 = -a2): y motion'),
+                 'Table 7.12 row 2 (vertices in Fig. 7.34 only)', True, ('17', '20'),
+                 kin('PK_phi2', eight(((1.0, -1.0), (1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0)),
+                                      ((1.0, -1.0), (-1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)),
+                                      0.35 * r2),
+                     'loops on either side of a1 = -a2, opposite senses')),
+        GaitSpec(sid, 'PK_phi3', 'figure-eight of two rho = 0 loops mirrored across a1 = a2',
+                 Claim('theta', 0, ('x', 'y'), 1e-6, 'zeta', 'kinematic',
+                       text='envelopes volume only under F3 (odd about a1 = a2): rotates'),
+                 'Table 7.12 row 3 (vertices in Fig. 7.34 only)', True, ('17', '20'),
+                 kin('PK_phi3', eight(((1.0, 1.0), (1.0, -1.0), (-1.0, -1.0), (-1.0, 1.0)),
+                                      ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)),
+                                      a * r2),
+                     'loops on either side of a1 = a2, opposite senses')),
+    ]
+
+
+def _vi_pd() -> list[GaitSpec]:
+    sid = 'vi_snakeboard'
+    note = ' (G1 is even about both symmetry lines, so x motion remains)'
+    return [
+        GaitSpec(sid, 'PD_phi1', 'retraced arc symmetric about a1 = a2 through the origin',
+                 Claim('x', 0, ('y', 'theta'), 0.02, 'zeta', 'purely_dynamic',
+                       text='zero area, G1 same-signed, centred at odd points of G2, G3: '
+                       'I_DYN along xi1, moves along x'),
+                 'Table 7.13 row 1 (table body missing)', True, ('17', '20'),
+                 _expr('PD_phi1', ('0.8*sin(t) + 0.4*cos(2*t)', '0.8*sin(t) - 0.4*cos(2*t)'),
+                       'a1 - a2 = 0.8 cos 2t, a1 + a2 = 1.6 sin t')),
+        GaitSpec(sid, 'PD_phi2', 'segment across a1 = a2 centred at (0.6, 0.6)',
+                 Claim('y', 0, ('theta',), 1e-6, 'zeta', 'purely_dynamic',
+                       text='non-zero I_DYN along xi2: translates along y' + note),
+                 'Table 7.13 row 2 (table body missing)', True, ('17', '20'),
+                 _expr('PD_phi2', ('0.6 + sin(t)', '0.6 - sin(t)'),
+                       'on one side of a1 = -a2 (G2 same-signed), symmetric about a1 = a2')),
+        GaitSpec(sid, 'PD_phi3', 'segment across a1 = -a2 centred at (0.6, -0.6)',
+                 Claim('theta', 0, ('y',), 1e-6, 'zeta', 'purely_dynamic',
+                       text='non-zero I_DYN along xi3: rotates the board' + note),
+                 'Table 7.13 row 3 (table body missing)', True, ('17', '20'),
+                 _expr('PD_phi3', ('0.6 + sin(t)', '-0.6 + sin(t)'),
+                       'on one side of a1 = a2 (G3 same-signed), symmetric about a1 = -a2')),
+    ]
+
+
+def _ch8() -> list[GaitSpec]:
+    sid = 'vi_snakeboard'
+    pset = 'ch8_robot'
+    a = 0.35
+    r2 = math.sqrt(2.0)
+    return [
+        GaitSpec(sid, 'ch8_PD_phi', 'Table 8.1 row 1 on the Ch. 8 robot (R = 2L)',
                  Claim('x', 0, (), 0.0, 'net', 'purely_dynamic',
-                       text='zero area, G1 same-signed: I_DYN only along xi1, moves along x'),
-                 'Table 7.13 row 1 missing; Table 8.1 row 1 (a1 = 3pi/4 sin t, '
-                 'a2 = sin t)', True, ('20', '23'),
-                 _expr('PD_phi1', ('3*pi/4*sin(t)', 'sin(t)'), 'retraced segment')),
+                       text='purely dynamic gait that moves the robot along x'),
+                 'Table 8.1 row 1, Fig. 8.3', False, ('22', '23'),
+                 _expr('ch8_PD_phi', ('3*pi/4*sin(t)', 'sin(t)'), 'a1 = 3pi/4 sin t, '
+                       'a2 = sin t'), parameter_set=pset),
+        GaitSpec(sid, 'ch8_PK_phi2', 'the PK phi2 loops of the Ch. 8 robot (rho = 0 curves)',
+                 Claim('y', 0, ('x', 'theta'), 1e-6, 'zeta', 'kinematic',
+                       text='gait through the vertices of Fig. 7.34: moves the robot along y'),
+                 'Table 8.1 row 2 (vertices in Fig. 7.34 only), Fig. 8.5', True,
+                 ('20', '22', '23'),
+                 KinematicGait(name='ch8_PK_phi2', system_id=sid, parameter_set=pset,
+                               loops=(((0.0, 0.0), ((1.0, -1.0), (1.0, 1.0), (-1.0, 1.0),
+                                                    (-1.0, -1.0)), (a * r2, a * r2)),
+                                      ((0.0, 0.0), ((1.0, -1.0), (-1.0, -1.0), (-1.0, 1.0),
+                                                    (1.0, 1.0)), (a * r2, a * r2))),
+                               description='exact rho = 0 loops instead of the thesis\' '
+                               'straight-line polygon'),
+                 parameter_set=pset),
+        GaitSpec(sid, 'ch8_KD_phi3', 'KD phi3 (erratum 19) on the Ch. 8 robot',
+                 Claim('theta', 1, ('x', 'y'), 1e-6, 'zeta', 'kinodynamic',
+                       text='rotates the robot towards positive theta'),
+                 'Table 8.1 row 3 = Table 7.14 row 3, Fig. 8.7', False, ('19', '22', '23'),
+                 _expr('ch8_KD_phi3', ('(pi/3*sin(2*t) + pi/3*sin(t))/sqrt(2)',
+                                       '(pi/3*sin(2*t) - pi/3*sin(t))/sqrt(2)'),
+                       'figure-eight'), parameter_set=pset),
+        GaitSpec(sid, 'essboard', 'casters in phase and almost parallel: thin loop about '
+                 'a1 = a2', Claim('x', 1, ('y', 'theta'), 1e-6, 'zeta', 'kinodynamic',
+                                  text='Essboard-like gait: drives the board forward'),
+                 'Fig. 8.10 (no formula given)', True, ('24',),
+                 _expr('essboard', ('pi/4*sin(t)', 'pi/4*sin(t + 0.3)'),
+                       'a2 leads a1 by 0.3 rad'), parameter_set=pset),
     ]
 
 

@@ -194,12 +194,15 @@ def main() -> int:
     parser.add_argument('--quick', action='store_true', help='shorter runs')
     args = parser.parse_args()
     env = ros_env()
+    print('load average before: {:.2f} {:.2f} {:.2f} on {} cores'.format(
+        *os.getloadavg(), os.cpu_count()))
     duration = 3.0 if args.quick else 5.0
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         bench_writer(tmp, 50_000 if args.quick else 200_000)
         bench_recording(tmp, env, duration, [1250.0, 1500.0, 1750.0, 2000.0, 2500.0, 3000.0])
         bench_replay(tmp, env, 3.0 if args.quick else 5.0)
+    print('load average after: {:.2f} {:.2f} {:.2f}'.format(*os.getloadavg()))
     return 0
 
 

@@ -107,7 +107,7 @@ def qos_from_rclpy(profile: QoSProfile) -> Qos:
         bool(profile.avoid_ros_namespace_conventions))
 
 
-def subscription_qos(offered: Sequence[QoSProfile], depth: int = 1000) -> QoSProfile:
+def subscription_qos(offered: Sequence[QoSProfile], depth: int = 5000) -> QoSProfile:
     """
     Return a subscription QoS that matches every offered publisher QoS.
 
@@ -134,7 +134,8 @@ class RecorderSettings:
     all_topics: bool = False
     max_split_duration: float = 1.0
     discovery_period: float = 0.5
-    depth: int = 1000
+    #: Subscription queue depth (messages kept while the recorder is starved of CPU).
+    depth: int = 5000
     #: Extra experiment context (string to string) for the bag's custom_data.
     custom_data: Mapping[str, str] = field(default_factory=dict)
     #: A robot configuration file whose text goes into custom_data.

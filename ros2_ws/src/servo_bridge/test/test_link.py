@@ -18,8 +18,10 @@ from servo_bridge.transport import ControllerLink, SerialTransport
 ROBOTS = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
 
 
-def _link(robot: str, port: str, timeout: float = 0.25) -> ControllerLink:
+def _link(robot: str, port: str, timeout: float = 0.25, **maestro: object) -> ControllerLink:
     data = yaml.safe_load((ROBOTS / f'{robot}.yaml').read_text())
+    if maestro:
+        data['hardware']['maestro'].update(maestro)
     hw = parse_hardware(data['hardware'], [j['name'] for j in data['joints']])
     limits = [JointLimit(*j['limits']['position'], j['limits']['velocity'],
                          j['limits']['acceleration']) for j in data['joints']]
@@ -137,3 +139,21 @@ def test_mute_controller_and_vanishing_port(tmp_path):
         _stream(link, 0.3, lambda t: [0.4, 0.0])
         assert _wait(lambda: emu.targets_us()[0] > 1500.0)
         assert isinstance(link.driver.framing, mp.MaestroFraming)
+
+
+def test_maestro_pololu_protocol_with_crc_counts_device_crc_errors():
+    # Host bytes lost on the line break the CRC-7 of their command: the Maestro drops the
+    # command and sets its serial CRC error bit, which the link polls with Get Errors.
+    faults = Faults(rx_drop_rate=0.02)
+    with MaestroEmulator(crc=True, faults=faults, seed=5) as emu, \
+            _link('lego_pivoting_snake', emu.path, protocol='pololu', crc=True) as link:
+        assert _wait(lambda: link.status().link_up)
+        assert 'CRC-7' in link.status().controller
+        link.set_streaming(True)
+        _stream(link, 1.5, lambda t: [0.3 * math.sin(4 * t), 0.1])
+        assert emu.crc_errors > 0
+        assert _wait(lambda: link.status().device_crc_errors > 0)
+        faults.rx_drop_rate = 0.0
+        _stream(link, 0.5, lambda t: [0.25, 0.1])
+        assert _wait(lambda: abs(emu.targets_us()[0] - (1500 + 636.62 * 0.25)) < 0.5)
+        assert link.status().link_up

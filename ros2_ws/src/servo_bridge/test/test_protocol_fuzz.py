@@ -7,6 +7,7 @@ or raise ``ProtocolError``; nothing else. 10 000 inputs in total, split across t
 
 from collections.abc import Callable
 import functools
+import random
 
 from hypothesis import given, HealthCheck, settings, strategies as st
 
@@ -64,23 +65,23 @@ def _check(decoder: Callable[[bytes], object], data: bytes) -> None:
         assert result.needed >= 1
 
 
-@st.composite
-def mutated(draw: st.DrawFn, group: str) -> bytes:
-    """Draw a valid frame with bytes flipped, inserted, deleted or truncated."""
-    data = bytearray(draw(st.sampled_from(VALID[group])))
-    for _ in range(draw(st.integers(1, 4))):
-        op = draw(st.sampled_from(['flip', 'insert', 'delete', 'truncate', 'append']))
-        pos = draw(st.integers(0, max(0, len(data) - 1)))
+def mutate(group: str, seed: int) -> bytes:
+    """Return a valid frame with 1-4 bytes flipped, inserted, deleted, truncated or appended."""
+    rng = random.Random(seed)
+    data = bytearray(rng.choice(VALID[group]))
+    for _ in range(rng.randint(1, 4)):
+        op = rng.choice(('flip', 'insert', 'delete', 'truncate', 'append'))
+        pos = rng.randrange(max(1, len(data)))
         if op == 'flip' and data:
-            data[pos] ^= 1 << draw(st.integers(0, 7))
+            data[pos] ^= 1 << rng.randrange(8)
         elif op == 'insert':
-            data.insert(pos, draw(st.integers(0, 255)))
+            data.insert(pos, rng.randrange(256))
         elif op == 'delete' and data:
             del data[pos]
         elif op == 'truncate':
             del data[pos:]
         else:
-            data += draw(st.binary(max_size=8))
+            data += rng.randbytes(rng.randint(0, 8))
     return bytes(data)
 
 
@@ -99,8 +100,9 @@ def _random_test(group: str):
 
 def _mutated_test(group: str):
     @FUZZ
-    @given(data=mutated(group))
-    def test(data: bytes) -> None:
+    @given(seed=st.integers(0, 2**64 - 1))
+    def test(seed: int) -> None:
+        data = mutate(group, seed)
         for decoder in DECODERS[group]:
             _check(decoder, data)
     return test

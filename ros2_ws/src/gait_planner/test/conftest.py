@@ -30,7 +30,7 @@ def session_model_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Pa
         os.environ['GAIT_PLANNER_CACHE'] = old
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _derive(system_id: str) -> Any:
     from gait_planner.model import derive
 
@@ -39,13 +39,13 @@ def _derive(system_id: str) -> Any:
 
 @pytest.fixture(scope='session')
 def derived() -> Callable[[str], Any]:
-    """Return ``derived(system_id)``: the symbolic ReducedModel, once per session."""
+    """Return a function giving the symbolic ReducedModel of a system, once per session."""
     return _derive
 
 
 @pytest.fixture(scope='session')
 def model_of(session_model_cache: Path) -> Callable[..., Any]:
-    """Return ``model_of(system_id, **kwargs)``: load_model in the session cache."""
+    """Return a function loading a compiled model (load_model) in the session cache."""
     from gait_planner.model import load_model
 
     def get(system_id: str, params: dict[str, float] | None = None,

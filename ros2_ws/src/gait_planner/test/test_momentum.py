@@ -1,6 +1,5 @@
 """
-The momentum equation (eq. 5.4) and the scaled momentum (eqs. 5.7-5.9) against the full
-constrained Lagrange equations.
+Check the momentum equations (eqs. 5.4, 5.7-5.9) against the full Lagrange equations.
 
 The independent route: the Lagrangian in the full coordinates q = (x, y, theta, r) is built
 from the description's bodies in the inertial frame, the wheels give Pfaffian rows
@@ -55,7 +54,7 @@ def _full_equations(desc):
         beta = (th + wheel.direction).subs(to_f)
         rows.append(-sp.sin(beta) * vel[0] + sp.cos(beta) * vel[1])
     back = {sp.diff(f, t): v for f, v in zip(funcs, qd, strict=True)}
-    back.update({f: v for f, v in zip(funcs, q, strict=True)})
+    back.update(dict(zip(funcs, q, strict=True)))
     T = T.subs(back)
     wq = sp.Matrix([row.subs(back) for row in rows])
     qd_vec = sp.Matrix(qd)
@@ -65,7 +64,7 @@ def _full_equations(desc):
     wdot = wq.jacobian(sp.Matrix(q)) * qd_vec
     params = [p.symbol for p in desc.parameters]
     args = (q, qd, params)
-    return tuple(sp.lambdify(args, e, 'numpy') for e in (M, h, W, wdot)) + (len(r),)
+    return (*tuple(sp.lambdify(args, e, 'numpy') for e in (M, h, W, wdot)), len(r))
 
 
 def _simulate_full(desc, model, path, t1: float):

@@ -194,7 +194,7 @@ class Player:
                     now = time.monotonic_ns()
                     if clock_period and next_clock <= now:
                         self._publish_clock(first + int((now - wall0) * rate))
-                        next_clock += clock_period
+                        next_clock = max(next_clock + clock_period, now)
                         continue
                     if now >= deadline:
                         break

@@ -372,9 +372,13 @@ def run_recorder(settings: RecorderSettings, *, duration: float | None = None,
     from rclpy.context import Context
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
+    from rclpy.signals import SignalHandlerOptions
+
     stop = stop or threading.Event()
     context = Context()
-    rclpy.init(context=context)
+    # No rclpy signal handlers: the caller owns SIGINT/SIGTERM (set ``stop``), so the
+    # subscriptions can still be drained into the bag before it closes.
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('gait_recorder', context=context, enable_rosout=False,
                              start_parameter_services=False)
     recorder: Recorder | None = None

@@ -69,13 +69,15 @@ def record(args: argparse.Namespace) -> int:
             all_topics=args.all, max_split_duration=args.max_split_duration,
             custom_data=context, robot_config=args.robot_config)
         stop = threading.Event()
-        previous = signal.signal(signal.SIGTERM, lambda *_: stop.set())
+        previous = {sig: signal.signal(sig, lambda *_: stop.set())
+                    for sig in (signal.SIGINT, signal.SIGTERM)}
         try:
             print(f'gaitctl record: recording into {settings.output} (Ctrl-C to stop)',
                   file=sys.stderr)
             result = run_recorder(settings, duration=args.duration, stop=stop)
         finally:
-            signal.signal(signal.SIGTERM, previous)
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
     except (BagError, ValueError) as err:
         print(f'gaitctl record: {err}', file=sys.stderr)
         return 1

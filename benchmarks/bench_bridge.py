@@ -217,38 +217,48 @@ def latency_over_ros(count: int) -> list[float] | None:
 
 
 # --- 3. highest executor rate --------------------------------------------------------------
-def sustained_rate(protocol: str, rates: list[int], seconds: float) -> tuple[int, list[str]]:
-    hw, limits = _robot(protocol)
+def _trial(protocol: str, rate: int, seconds: float, baud: int | None) -> tuple[float, float]:
+    """Stream at ``rate`` for ``seconds``; return (share of commands delivered, read-back Hz)."""
+    hw, limits = _robot(protocol, baud)
     _, emu_cls = CASES[protocol]
+    with emu_cls(baud=hw.baud) as emu:
+        transport = SerialTransport(emu.path, hw.baud, reply_timeout=hw.reply_timeout)
+        link = ControllerLink(transport, make_driver(hw, limits), MotionLimiter(limits),
+                              command_timeout=1.0, readback_hz=hw.readback_hz)
+        with link:
+            while not link.status().link_up:
+                time.sleep(0.01)
+            link.set_streaming(True)
+            start = time.monotonic()
+            n = 0
+            while (now := time.monotonic()) - start < seconds:
+                link.submit([0.3 * math.sin(now - start), 0.0])
+                n += 1
+                next_t = start + n / rate
+                if next_t > now:
+                    time.sleep(next_t - now)
+            readback = link.status().readback_rate
+            with emu.lock:
+                written = sum(1 for ts, f in emu.log if ts >= start and _is_command(f))
+    return written / n, readback
+
+
+def sustained_rate(protocol: str, rates: list[int], seconds: float,
+                   baud: int | None = None) -> tuple[int, list[str]]:
+    """
+    Return the highest rate sustained (best of two trials per rate) and one note per rate.
+
+    The emulator shares this process (and its GIL) with the link; on a loaded machine a
+    trial can fail for reasons outside the link, hence the second trial.
+    """
+    hw, _ = _robot(protocol, baud)
     best = 0
     notes = []
     for rate in rates:
-        with emu_cls(baud=hw.baud) as emu:
-            transport = SerialTransport(emu.path, hw.baud, reply_timeout=hw.reply_timeout)
-            link = ControllerLink(transport, make_driver(hw, limits), MotionLimiter(limits),
-                                  command_timeout=1.0, readback_hz=hw.readback_hz)
-            with link:
-                while not link.status().link_up:
-                    time.sleep(0.01)
-                link.set_streaming(True)
-                before = link.status().stats.frames_written
-                start = time.monotonic()
-                n = 0
-                while (now := time.monotonic()) - start < seconds:
-                    link.submit([0.3 * math.sin(now - start), 0.0])
-                    n += 1
-                    next_t = start + n / rate
-                    if next_t > now:
-                        time.sleep(next_t - now)
-                status = link.status()
-                with emu.lock:
-                    written = sum(1 for ts, f in emu.log if ts >= start and _is_command(f))
-                readback = status.readback_rate
-        share = written / n
+        share, readback = max(_trial(protocol, rate, seconds, baud) for _ in range(2))
         ok = share >= 0.95 and readback >= 0.9 * hw.readback_hz
         notes.append(f'{rate} Hz: {100 * share:.0f} % of commands, read-back '
                      f'{readback:.1f} Hz{"" if ok else " (not sustained)"}')
-        del before
         if not ok:
             break
         best = rate
@@ -269,6 +279,8 @@ def main() -> int:
     parser.add_argument('--quick', action='store_true', help='shorter runs')
     args = parser.parse_args()
     seconds = 1.0 if args.quick else 3.0
+    print(f'(load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; figures vary '
+          'with load)')
     throughput(seconds)
     print('2. Command-to-emulator latency (Maestro, 115200 baud)')
     lat = latency_in_process(100 if args.quick else 400)
@@ -281,9 +293,10 @@ def main() -> int:
               f'max {1e3 * max(ros):.1f} ms ({len(ros)} commands)')
     print('3. Highest executor rate sustained with read-back (robot file baud and read-back)')
     rates = [50, 100, 200, 400, 800, 1600]
-    for protocol in CASES:
-        hw, _ = _robot(protocol)
-        best, notes = sustained_rate(protocol, rates, 1.0 if args.quick else 2.0)
+    for protocol, baud in (('maestro', None), ('ssc32', None), ('roboclaw', None),
+                           ('roboclaw', 115200)):
+        hw, _ = _robot(protocol, baud)
+        best, notes = sustained_rate(protocol, rates, 1.0 if args.quick else 2.0, baud)
         print(f'   {protocol:8s} ({hw.baud} baud, read-back {hw.readback_hz:g} Hz): '
               f'{best} Hz')
         for note in notes:

@@ -13,6 +13,7 @@ answers ``success=False`` with a message while the node keeps serving.
 from __future__ import annotations
 
 import threading
+import time
 from typing import Any
 
 from gait_interfaces.srv import ListGaits, PlanGait
@@ -66,11 +67,16 @@ class PlannerNode(Node):
             self._action = ExecuteGaitServer(self, callback_group=self._reentrant_group)
         robot = self.settings().robot
         if robot:
-            try:
-                planning.warm_up(robot)
-            except planning.PlanError as exc:
-                self.get_logger().warning(f'robot {robot!r} not ready: {exc}')
+            threading.Thread(target=self._warm_up, args=(robot,), daemon=True,
+                             name='planner-warm-up').start()
         self.get_logger().info(f'gait planner ready (robot {robot or "none"!r})')
+
+    def _warm_up(self, robot: str) -> None:
+        """Compile the robot's model and simulate its library gaits (in the background)."""
+        try:
+            planning.warm_up(robot)
+        except Exception as exc:  # a bad robot file is reported again on every request
+            self.get_logger().warning(f'robot {robot!r} not ready: {exc}')
 
     # --- parameters ---------------------------------------------------------------------
     def _declare_parameters(self) -> None:
@@ -133,6 +139,13 @@ class PlannerNode(Node):
         response.message = listing.message
         return response
 
+    def make_plan_wait_joints(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` seconds for a first /joint_states; return True if known."""
+        deadline = time.monotonic() + timeout
+        while not self.current_joints() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        return bool(self.current_joints())
+
     def make_plan(self, request: planning.PlanRequest) -> planning.Plan:
         """
         Plan a request from the current joint state (used by the service and the action).
@@ -162,6 +175,7 @@ class PlannerNode(Node):
         response.trajectory = trajectory_msg(plan)
         response.predicted_path = path_msg(plan, stamp)
         response.prediction = prediction_msg(plan)
+        self.path_pub.publish(response.predicted_path)
         return response
 
     def publish_plan(self, plan: planning.Plan) -> JointTrajectory:
@@ -182,6 +196,9 @@ def main(args: list[str] | None = None) -> None:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        if rclpy.ok():  # a take interrupted by the shutdown is not an error
+            raise
     finally:
         executor.shutdown()
         node.destroy_node()

@@ -194,6 +194,9 @@ def main(args: list[str] | None = None) -> None:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        if rclpy.ok():  # a take interrupted by the shutdown is not an error
+            raise
     finally:
         executor.shutdown()
         node.destroy_node()

@@ -17,8 +17,8 @@ import sys
 __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitctl --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ('run', 'list', 'plan', 'record', 'replay', 'bag', 'analyze',
-                                    'emulate')
+COMMAND_MODULES: tuple[str, ...] = ('run', 'up', 'list', 'plan', 'execute', 'control',
+                                    'record', 'replay', 'bag', 'analyze', 'emulate')
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,104 @@
+"""``gaitctl execute ROBOT GAIT --cycles N``: run a gait by the ExecuteGait action."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from typing import Any
+
+from gait_bringup.gaitctl._ros import GaitctlError, message_to_dict, print_json, ros_node
+from gait_bringup.gaitctl.plan import add_request_arguments, fill_request
+
+__all__ = ['execute', 'progress_bar', 'register']
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``execute`` verb."""
+    parser = subparsers.add_parser(
+        'execute', help='plan and execute a gait on the running robot (action)',
+        description='Send an ExecuteGait goal to the planner and show its progress; Ctrl-C '
+                    'cancels the goal (the robot holds).')
+    add_request_arguments(parser)
+    parser.add_argument('--json', action='store_true', help='print the result as JSON')
+    parser.set_defaults(func=execute, timeout=600.0)
+
+
+def progress_bar(progress: float, width: int = 30) -> str:
+    """Return a text progress bar such as ``[#######.......]  45%``."""
+    p = min(1.0, max(0.0, progress))
+    filled = round(p * width)
+    return '[' + '#' * filled + '.' * (width - filled) + f'] {100 * p:5.1f}%'
+
+
+def _pose(coords: list[str], values: Any) -> str:
+    return ' '.join(f'{c}={v:+.3f}' for c, v in zip(coords, values, strict=False))
+
+
+def execute(args: argparse.Namespace) -> int:
+    """Send the goal, print feedback as a progress bar, print the result."""
+    from gait_interfaces.action import ExecuteGait
+    from rclpy.action import ActionClient
+    from rclpy.executors import SingleThreadedExecutor
+
+    interactive = sys.stdout.isatty()
+    try:
+        with ros_node('gaitctl_execute') as node:
+            client = ActionClient(node, ExecuteGait, f'{args.planner}/execute_gait')
+            if not client.wait_for_server(timeout_sec=10.0):
+                raise GaitctlError(f'action {args.planner}/execute_gait not available (is '
+                                   'the suite running? try: gaitctl up ROBOT --mock).')
+            executor = SingleThreadedExecutor(context=node.context)
+            executor.add_node(node)
+            last_line = ['']
+
+            def on_feedback(msg: Any) -> None:
+                fb = msg.feedback
+                line = f'cycle {fb.cycle} {progress_bar(fb.progress)}  predicted ' \
+                       f'{_pose(fb.fiber_coordinates, fb.predicted_pose)}'
+                if fb.measured_available:
+                    line += f'  measured {_pose(fb.fiber_coordinates, fb.measured_pose)}'
+                if interactive:
+                    print('\r' + line, end='', flush=True)
+                elif line.split(']')[0] != last_line[0].split(']')[0]:
+                    print(line, flush=True)
+                last_line[0] = line
+
+            goal = fill_request(ExecuteGait.Goal(), args)
+            send = client.send_goal_async(goal, feedback_callback=on_feedback)
+            executor.spin_until_future_complete(send, timeout_sec=30.0)
+            handle = send.result()
+            if handle is None or not handle.accepted:
+                raise GaitctlError('the planner rejected the goal (another one is running?).')
+            result_future = handle.get_result_async()
+            try:
+                while not result_future.done():
+                    executor.spin_once(timeout_sec=0.1)
+            except KeyboardInterrupt:
+                print('\ngaitctl execute: canceling (the robot holds)...', file=sys.stderr)
+                cancel = handle.cancel_goal_async()
+                executor.spin_until_future_complete(cancel, timeout_sec=5.0)
+                deadline = time.monotonic() + 10.0
+                while not result_future.done() and time.monotonic() < deadline:
+                    executor.spin_once(timeout_sec=0.1)
+            if interactive and last_line[0]:
+                print()
+            executor.remove_node(node)
+            executor.shutdown()
+            if not result_future.done():
+                raise GaitctlError('no result from the planner.')
+            result = result_future.result().result
+    except GaitctlError as exc:
+        print(f'gaitctl execute: {exc}', file=sys.stderr)
+        return 1
+    if args.json:
+        print_json(message_to_dict(result))
+        return 0 if result.success else 1
+    stream = sys.stdout if result.success else sys.stderr
+    print(result.message, file=stream)
+    coords = list(result.fiber_coordinates)
+    if result.predicted_net_displacement:
+        print(f'predicted net: {_pose(coords, result.predicted_net_displacement)}')
+    if result.measured_net_displacement:
+        print(f'measured net:  {_pose(coords, result.measured_net_displacement)}')
+    return 0 if result.success else 1

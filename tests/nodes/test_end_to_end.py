@@ -1,0 +1,208 @@
+"""
+End to end over DDS: ``gaitctl up ROBOT --mock`` in its own process group, ExecuteGait from
+the test, and the test's own measurements of /joint_states and /odom.
+
+References: the published JointTrajectory itself (for the joint tracking), and the planner's
+predicted net displacement, compared with the test's own relative pose from /odom at the
+trajectory's start and end stamps (within 2 % with zero actuator lag).
+"""
+
+import math
+import shutil
+import threading
+import time
+
+import numpy as np
+import pytest
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def _sec(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+class Probe:
+    """A node recording /odom, /joint_states and the latched trajectory; an action client."""
+
+    def __init__(self, context):
+        import rclpy
+        from gait_interfaces.action import ExecuteGait
+        from gait_interfaces.msg import ExecutorState
+        from nav_msgs.msg import Odometry
+        from rclpy.action import ActionClient
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+        from trajectory_msgs.msg import JointTrajectory
+
+        self.node = rclpy.create_node('e2e_probe', context=context)
+        self.odom, self.joints, self.trajectories, self.states = [], [], [], []
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(Odometry, '/odom', self.odom.append, 200)
+        self.node.create_subscription(JointState, '/joint_states', self.joints.append, 200)
+        self.node.create_subscription(JointTrajectory, '/gait_planner/joint_trajectory',
+                                      self.trajectories.append, latched)
+        self.node.create_subscription(ExecutorState, '/gait_executor/state',
+                                      self.states.append, 10)
+        self.client = ActionClient(self.node, ExecuteGait, '/gait_planner/execute_gait')
+        self.goal_type = ExecuteGait.Goal
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+
+    def send(self, wait_until, **fields):
+        assert self.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        # As a user would: the suite is up once the bridge publishes the joints.
+        wait_until(lambda: self.joints, 30, what='/joint_states from the mock bridge')
+        goal = self.goal_type(**fields)
+        future = self.client.send_goal_async(goal)
+        wait_until(future.done, 20, what='goal response')
+        handle = future.result()
+        assert handle.accepted
+        return handle
+
+    def result(self, handle, wait_until, timeout):
+        future = handle.get_result_async()
+        wait_until(future.done, timeout, what='action result')
+        return future.result().result
+
+    # --- measurements ---------------------------------------------------------------
+    def poses(self, group):
+        """Return stamps (N,) and fiber poses (N, l) from /odom, angles unwrapped."""
+        odom = list(self.odom)  # a snapshot: the spinning thread appends
+        t = np.array([_sec(m.header.stamp) for m in odom])
+        yaw = np.unwrap([2 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w)
+                         for m in odom])
+        if group == 'SE(2)':
+            g = np.column_stack([[m.pose.pose.position.x for m in odom],
+                                 [m.pose.pose.position.y for m in odom], yaw])
+        else:
+            g = yaw[:, None]
+        order = np.argsort(t)
+        return t[order], g[order]
+
+    def relative(self, group, t0, t1):
+        """Return the pose at t1 relative to the pose at t0 (SE(2) or SO(2))."""
+        t, g = self.poses(group)
+        assert t[0] <= t0 and t[-1] >= t1, 'odometry does not cover the trajectory'
+        a = np.array([np.interp(t0, t, g[:, i]) for i in range(g.shape[1])])
+        b = np.array([np.interp(t1, t, g[:, i]) for i in range(g.shape[1])])
+        if group == 'SE(2)':
+            c, s = math.cos(a[2]), math.sin(a[2])
+            dx, dy = b[0] - a[0], b[1] - a[1]
+            return np.array([c * dx + s * dy, -s * dx + c * dy, b[2] - a[2]])
+        return b - a
+
+
+def _up(spawn, robot):
+    exe = shutil.which('gaitctl')
+    assert exe, 'gaitctl is not on PATH (run the tests with scripts/env)'
+    return spawn([exe, 'up', robot, '--mock'])
+
+
+def _trajectory_table(traj):
+    t = np.array([_sec(p.time_from_start) for p in traj.points])
+    q = np.array([list(p.positions) for p in traj.points])
+    return _sec(traj.header.stamp), t, q
+
+
+def _check_tracking(probe, traj, tol):
+    t0, t, q = _trajectory_table(traj)
+    names = list(traj.joint_names)
+    errors = []
+    for js in list(probe.joints):
+        stamp = _sec(js.header.stamp) - t0
+        if t[0] <= stamp <= t[-1]:
+            pos = dict(zip(js.name, js.position, strict=True))
+            errors.append(max(abs(pos[n] - np.interp(stamp, t, q[:, j]))
+                              for j, n in enumerate(names)))
+    assert len(errors) > 0.5 * 100 * (t[-1] - t[0]), 'too few /joint_states samples'
+    assert max(errors) < tol
+    return max(errors)
+
+
+def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_holds(
+        spawn, ros_domain_id, rclpy_context, wait_until):
+    from gait_interfaces.msg import ExecutorState
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    try:
+        handle = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi1', cycles=2,
+                            period=2.0)
+        result = probe.result(handle, wait_until, 40)
+        assert result.success, result.message
+        traj = probe.trajectories[-1]
+        t0, t, _ = _trajectory_table(traj)
+        end = t0 + t[-1]
+        wait_until(lambda: probe.odom and _sec(probe.odom[-1].header.stamp) > end + 1.0, 10,
+                   what='odometry after the end')
+        # /joint_states follows the published trajectory (zero lag: interpolation error).
+        _check_tracking(probe, traj, tol=0.01)
+        # /odom net displacement (the test's own) vs the planner's prediction: within 2 %.
+        measured = probe.relative('SE(2)', t0, end)
+        predicted = np.array(result.predicted_net_displacement)
+        assert np.linalg.norm(measured - predicted) <= 0.02 * np.linalg.norm(predicted)
+        # After the joints stop, the mixed system coasts on its momentum.
+        after = probe.relative('SE(2)', end + 0.1, end + 1.0)
+        still = [js for js in probe.joints if _sec(js.header.stamp) > end + 0.1]
+        assert still and all(max(abs(v) for v in js.velocity) < 1e-9 for js in still)
+        assert np.linalg.norm(after) > 1e-3
+        # Cancel mid-gait: the executor holds the commanded position.
+        handle = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi2', cycles=3,
+                            period=2.0)
+        time.sleep(2.5)
+        cancel = handle.cancel_goal_async()
+        wait_until(cancel.done, 10, what='cancel answer')
+        result = probe.result(handle, wait_until, 10)
+        assert not result.success and 'canceled' in result.message
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_HOLDING, 5,
+                   what='holding')
+        time.sleep(0.3)
+        n = len(probe.joints)
+        time.sleep(0.5)
+        held = probe.joints[n:]
+        assert len(held) > 20
+        first = np.array(held[0].position)
+        for js in held:
+            assert np.array(js.position) == pytest.approx(first, abs=1e-9)
+            assert max(abs(v) for v in js.velocity) == 0.0
+        assert suite.alive()
+    finally:
+        probe.close()
+    suite.stop()
+    assert suite.popen.returncode == 0, suite.output()
+    assert 'gaitctl up: stopped.' in suite.output()
+
+
+def test_lego_pivoting_snake_with_the_mock_matches_prediction(spawn, ros_domain_id,
+                                                              rclpy_context, wait_until):
+    suite = _up(spawn, 'lego_pivoting_snake')
+    probe = Probe(rclpy_context)
+    try:
+        handle = probe.send(wait_until, robot='lego_pivoting_snake', gait='phi1', cycles=2,
+                            period=3.0)
+        result = probe.result(handle, wait_until, 40)
+        assert result.success, result.message
+        traj = probe.trajectories[-1]
+        t0, t, _ = _trajectory_table(traj)
+        end = t0 + t[-1]
+        wait_until(lambda: probe.odom and _sec(probe.odom[-1].header.stamp) > end, 10,
+                   what='odometry at the end')
+        _check_tracking(probe, traj, tol=0.01)
+        measured = probe.relative('SO(2)', t0, end)
+        predicted = np.array(result.predicted_net_displacement)
+        assert abs(measured[0] - predicted[0]) <= 0.02 * abs(predicted[0])
+        # The planner's own measurement agrees with the test's.
+        assert result.measured_net_displacement[0] == pytest.approx(measured[0], abs=2e-3)
+    finally:
+        probe.close()
+    suite.stop()
+    assert suite.popen.returncode == 0, suite.output()

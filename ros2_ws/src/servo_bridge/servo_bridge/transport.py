@@ -118,8 +118,11 @@ class SerialTransport:
         if self.ever_opened:
             self.stats.reconnects += 1
         self.ever_opened = True
-        self._backoff = self.backoff_initial
         self.last_error = ''
+
+    def reset_backoff(self) -> None:
+        """Restart the backoff from its initial delay (the controller answered)."""
+        self._backoff = self.backoff_initial
 
     def try_reopen(self, now: float) -> bool:
         """Try to open the port if the backoff delay has passed; return True when open."""
@@ -134,6 +137,12 @@ class SerialTransport:
             self._backoff = min(self.backoff_max, self._backoff * 2.0)
             return False
         return True
+
+    def back_off(self, now: float) -> None:
+        """Close the port and wait the backoff delay before the next open attempt."""
+        self.close()
+        self._next_attempt = now + self._backoff
+        self._backoff = min(self.backoff_max, self._backoff * 2.0)
 
     def close(self) -> None:
         """Close the port (idempotent)."""
@@ -456,8 +465,9 @@ class ControllerLink:
                     desc = self.driver.on_connect(self.transport)
                 except (TransportError, ProtocolError) as exc:
                     self.transport.last_error = f'controller did not answer: {exc}'
-                    self.transport.close()
+                    self.transport.back_off(self._clock())
                     continue
+                self.transport.reset_backoff()
                 with self._cond:
                     self._controller = desc
                     self._connected = True

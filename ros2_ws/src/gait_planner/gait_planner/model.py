@@ -95,34 +95,45 @@ class CompiledModel:
 
     def _rational(self, name: str, dims: tuple[int, ...], r: object, on_singular: str,
                   tol: float) -> np.ndarray:
+        """Evaluate ``[den, norm2, *quotients]``; return the quotients off the singular set."""
         if on_singular not in ('raise', 'nan'):
             raise ModelError(f"on_singular must be 'raise' or 'nan', got {on_singular!r}.")
         parts, shape = self._call(name, r)
-        mask = self.is_singular(r, tol=tol)
-        if np.any(mask) and on_singular == 'raise':
+        den, norm2 = parts[0], parts[1]
+        mask = self._mask(den, norm2, tol)
+        self._check_singular(mask, r, on_singular)
+        return self._finish(parts[2:].reshape(dims + shape), mask, r)
+
+    @staticmethod
+    def _mask(den: np.ndarray, norm2: np.ndarray, tol: float) -> np.ndarray:
+        with np.errstate(all='ignore'):
+            return ~(den * den > (tol * tol) * norm2)  # NaN (zero rows) counts as singular
+
+    def _check_singular(self, mask: np.ndarray, r: object, on_singular: str) -> None:
+        if on_singular == 'raise' and np.any(mask):
             bad = np.asarray(r, dtype=float).reshape(self.m, -1)[:, np.ravel(mask)][:, 0]
             raise ModelError(f'{self.system_id}: shape r={bad.tolist()!r} is singular (the '
                              'constraint/momentum block loses rank); use on_singular="nan" '
                              'to mask it.')
-        with np.errstate(all='ignore'):
-            value = parts[1:] / parts[0]
-        value = value.reshape(dims + shape)
-        return self._finish(value, mask, r)
 
     def _finish(self, value: np.ndarray, mask: np.ndarray, r: object) -> np.ndarray:
-        value = np.where(mask, np.nan, value)
-        bad = ~np.isfinite(value) & ~np.broadcast_to(mask, value.shape)
-        if np.any(bad):
-            raise ModelError(f'{self.system_id}: non-finite value at a regular shape '
-                             f'(r={np.asarray(r).tolist()!r}); the shape is too close to the '
-                             'singular set.')
+        any_mask = bool(np.any(mask))
+        if any_mask:
+            value = np.where(mask, np.nan, value)
+        if not np.isfinite(value).all():
+            bad = ~np.isfinite(value) & ~np.broadcast_to(mask, value.shape)
+            if np.any(bad):
+                raise ModelError(f'{self.system_id}: non-finite value at a regular shape '
+                                 f'(r={np.asarray(r).tolist()!r}); the shape is too close to '
+                                 'the singular set.')
         return value
 
     def _plain(self, name: str, r: object, on_singular: str, tol: float) -> np.ndarray:
+        if on_singular not in ('raise', 'nan'):
+            raise ModelError(f"on_singular must be 'raise' or 'nan', got {on_singular!r}.")
         value, _ = self._call(name, r)
         mask = self.is_singular(r, tol=tol)
-        if np.any(mask) and on_singular == 'raise':
-            raise ModelError(f'{self.system_id}: shape r={np.asarray(r).tolist()!r} is singular.')
+        self._check_singular(mask, r, on_singular)
         return self._finish(value, mask, r)
 
     # -- singular set ---------------------------------------------------------------------
@@ -133,12 +144,10 @@ class CompiledModel:
         S is I (purely mechanical), omega_xi (principally kinematic) or
         ``[omega_xi; Omega I]`` (mixed), the matrix inverted by eqs. 4.7-4.11.
         """
-        S, shape = self._call('singular_matrix', r)
-        S = np.moveaxis(S, (0, 1), (-2, -1))
-        det = np.linalg.det(S)
-        norms = np.prod(np.linalg.norm(S, axis=-1), axis=-1)
+        parts, shape = self._call('singular_parts', r)
+        den, norm2 = parts[0], parts[1]
         with np.errstate(all='ignore'):
-            out = np.where(norms > 0, det / np.where(norms > 0, norms, 1.0), 0.0)
+            out = np.where(norm2 > 0, den / np.sqrt(np.where(norm2 > 0, norm2, 1.0)), 0.0)
         return out.reshape(shape)
 
     def is_singular(self, r: object, tol: float = _DEFAULT_TOL) -> np.ndarray:

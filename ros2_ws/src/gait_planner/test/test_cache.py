@@ -14,7 +14,7 @@ import sympy as sp
 
 from gait_planner import cache
 from gait_planner.catalog import available_system_ids, get_description
-from gait_planner.codegen import evaluator_exprs
+from gait_planner.codegen import evaluator_exprs, RATIONAL_POWERS as POWERS
 from gait_planner.model import clear_memory_cache, compile_description, derive, load_model
 
 
@@ -40,6 +40,9 @@ def test_cache_hit_equals_cold_derivation(system_id, tmp_path) -> None:
         for _ in range(5):
             r = rng.uniform(0.2, 1.3, reduced.m)
             expected = np.array([complex(v).real for v in np.ravel(fn(*r, *values))])
+            power = POWERS.get(name, 0)
+            if power:  # rational evaluators return [den, norm2, *(num / den**power)]
+                expected[2:] = expected[2:] / expected[0] ** power
             got = getattr(warm._module, name)(*r, *values).ravel()
             np.testing.assert_allclose(got, expected, rtol=1e-11, atol=1e-12)
     r = np.array([0.4, -0.3])

@@ -26,6 +26,7 @@ import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -96,12 +97,7 @@ class BridgeNode(LifecycleNode):
     def __init__(self, **kwargs: Any) -> None:
         """Declare parameters, the diagnostics publisher and the estop service."""
         super().__init__('servo_bridge', **kwargs)
-        self.declare_parameter('robot', '')
-        self.declare_parameter('port', '')
-        self.declare_parameter('autostart', True)
-        self.declare_parameter('publish_hz', 0.0)
-        self.declare_parameter('diagnostics_hz', 4.0)
-        self.declare_parameter('connect_timeout', 3.0)
+        self._declare_parameters()
         self.setup: RobotSetup | None = None
         self.link: ControllerLink | None = None
         self.error = ''
@@ -115,6 +111,25 @@ class BridgeNode(LifecycleNode):
         diag_hz = float(self.get_parameter('diagnostics_hz').value)
         self._diag_timer = self.create_timer(1.0 / max(0.1, diag_hz), self.diagnostics_callback)
         self._estop_srv = self.create_service(Trigger, '~/estop', self.estop_callback)
+
+    def _declare_parameters(self) -> None:
+        self.declare_parameter('robot', '', ParameterDescriptor(
+            description='Robot configuration: an id (gait_bringup/config/robots/<id>.yaml) or '
+                        'a path to a robot file; read at configure.'))
+        self.declare_parameter('port', '', ParameterDescriptor(
+            description="Override of the robot file's hardware.port: a device path, a "
+                        "pyserial URL or an emulator's pty; empty = the file's port."))
+        self.declare_parameter('autostart', True, ParameterDescriptor(
+            description='Configure and activate at start.', read_only=True))
+        self.declare_parameter('publish_hz', 0.0, ParameterDescriptor(
+            description="Rate of /joint_states; 0 = the robot file's hardware.readback_hz.",
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1000.0)]))
+        self.declare_parameter('diagnostics_hz', 4.0, ParameterDescriptor(
+            description='Rate of /diagnostics.', read_only=True,
+            floating_point_range=[FloatingPointRange(from_value=0.1, to_value=100.0)]))
+        self.declare_parameter('connect_timeout', 3.0, ParameterDescriptor(
+            description='Seconds configure waits for the controller to answer.',
+            floating_point_range=[FloatingPointRange(from_value=0.1, to_value=60.0)]))
 
     # --- lifecycle ----------------------------------------------------------------------
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:

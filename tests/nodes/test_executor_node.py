@@ -57,7 +57,21 @@ def test_executor_streams_rejects_and_holds(ros_process, rclpy_context, wait_unt
                                points=[_point(1.0, [0.0, 1.0]), _point(3.0, [0.0, 1.5])])
         pub.publish(traj)
         wait_until(lambda: states[-1].mode == ExecutorState.MODE_RUNNING, 5, what='running')
-        wait_until(lambda: commands and commands[-1][1].position[0] > 0.9, 5, what='ramp')
+        wait_until(lambda: commands and commands[-1][1].position[0] > 0.6, 5, what='ramp')
+        # Pause holds in place; resume goes on from there.
+        for name in ('pause', 'resume'):
+            client = node.create_client(Trigger, f'/gait_executor/{name}')
+            assert client.wait_for_service(timeout_sec=5)
+            future = client.call_async(Trigger.Request())
+            wait_until(future.done, 5, what=f'{name} answer')
+            assert future.result().success, future.result().message
+            if name == 'pause':
+                wait_until(lambda: states[-1].mode == ExecutorState.MODE_PAUSED, 5,
+                           what='paused')
+                paused = commands[-1][1].position[0]
+                time.sleep(0.3)
+                assert commands[-1][1].position[0] == pytest.approx(paused, abs=1e-9)
+        wait_until(lambda: commands[-1][1].position[0] > 1.0, 5, what='resumed motion')
         assert stop.wait_for_service(timeout_sec=5)
         future = stop.call_async(Trigger.Request())
         wait_until(future.done, 5, what='stop answer')

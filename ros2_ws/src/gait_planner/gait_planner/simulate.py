@@ -27,9 +27,7 @@ from typing import Any
 import numpy as np
 
 from gait_planner.errors import GaitError
-from gait_planner.evaluation import (
-    classify, dynamic_phase, gauss_nodes, geometric_phase_line,
-)
+from gait_planner.evaluation import classify, gauss_nodes
 from gait_planner.gaits.base import Gait
 import itertools
 
@@ -217,37 +215,49 @@ def _steps(gait: Gait, cycles: int, per_cycle: int) -> np.ndarray:
 
 
 def _rho_at(model: Any, gait: Gait, edges: np.ndarray, frac: np.ndarray,
-            rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Return rho at the step edges (p, N+1) and at edges[n] + frac*h_n (p, N, len(frac))."""
+            rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """
+    Return rho at the step edges (p, N+1), at edges[n] + frac*h_n (p, N, len(frac)), and the
+    per-step integral of |rho_dot| (N,), by 6-point Gauss-Legendre on each sub-interval.
+    """
     a, h = edges[:-1], np.diff(edges)
     ends = np.concatenate([[1.0], frac])
     starts = np.repeat(a, ends.size)
     stops = (a[:, None] + h[:, None] * ends[None, :]).ravel()
-    nodes, weights = gauss_nodes(starts, stops, 8)
+    nodes, weights = gauss_nodes(starts, stops, 6)
     flat = nodes.ravel()
     rd = gait.r_dot(flat)
     S = np.asarray(model.Sigma(gait.r(flat)))
     rate = np.einsum('pijn,in,jn->pn', S, rd, rd)
     p = rate.shape[0]
-    seg = (rate.reshape(p, *nodes.shape) * weights).sum(axis=2).reshape(p, a.size, ends.size)
+    rate = rate.reshape(p, *nodes.shape)
+    seg = (rate * weights).sum(axis=2).reshape(p, a.size, ends.size)
+    act = (np.max(np.abs(rate), axis=0) * weights).sum(axis=1).reshape(a.size, ends.size)[:, 0]
     at_edges = np.concatenate([np.zeros((p, 1)), np.cumsum(seg[:, :, 0], axis=1)], axis=1)
     at_edges += rho0[:, None]
     inner = at_edges[:, :-1, None] + seg[:, :, 1:]
-    return at_edges, inner
+    return at_edges, inner, act
+
+
+_W3 = np.array([5.0, 8.0, 5.0]) / 18.0
 
 
 def _reduced_run(model: Any, gait: Gait, edges: np.ndarray, rho0: np.ndarray,
-                 g0: np.ndarray) -> dict[str, np.ndarray]:
+                 g0: np.ndarray) -> dict[str, Any]:
     group = model.group
     a, h = edges[:-1], np.diff(edges)
     tn = (a[:, None] + h[:, None] * _C3[None, :]).ravel()
     r, rd = gait.r(tn), gait.r_dot(tn)
-    xi = -np.einsum('ijn,jn->in', np.asarray(model.A(r)), rd)
+    xi_geo = -np.einsum('ijn,jn->in', np.asarray(model.A(r)), rd)
+    xi = xi_geo
     rho_edges = None
+    act = np.zeros(a.size)
+    xi_dyn = np.zeros_like(xi_geo)
     if model.has_momentum:
-        rho_edges, rho_in = _rho_at(model, gait, edges, _C3, rho0)
+        rho_edges, rho_in, act = _rho_at(model, gait, edges, _C3, rho0)
         G = np.asarray(model.Gamma_bar(r))
-        xi = xi + np.einsum('ipn,pn->in', G, rho_in.reshape(rho_in.shape[0], -1))
+        xi_dyn = np.einsum('ipn,pn->in', G, rho_in.reshape(rho_in.shape[0], -1))
+        xi = xi_geo + xi_dyn
     xi3 = xi.T.reshape(a.size, 3, -1)
     omega = magnus6_steps(group, xi3, h)
     steps = group.exp_matrix(omega)
@@ -259,12 +269,20 @@ def _reduced_run(model: Any, gait: Gait, edges: np.ndarray, rho0: np.ndarray,
     if group.angle_indices:
         idx = list(group.angle_indices)
         coords[:, idx] = np.unwrap(coords[:, idx], axis=0)
-    zeta = np.einsum('nci,c,n->i', xi3, np.array([5.0, 8.0, 5.0]) / 18.0, h)
-    return {'coords': coords, 'mats': mats, 'rho': rho_edges, 'zeta': zeta}
+
+    def quad(v: np.ndarray) -> np.ndarray:
+        return np.einsum('nci,c,n->ni', v.T.reshape(a.size, 3, -1), _W3, h)
+
+    geo_steps = quad(xi_geo)
+    geo_act = np.einsum('nc,c,n->n', np.max(np.abs(xi_geo), axis=0).reshape(a.size, 3), _W3,
+                        h)
+    return {'coords': coords, 'mats': mats, 'rho': rho_edges, 'zeta': quad(xi).sum(axis=0),
+            'I_geo': geo_steps.sum(axis=0), 'I_dyn': quad(xi_dyn).sum(axis=0),
+            'geo_act': geo_act, 'rho_act': act}
 
 
 def _reduced(model: Any, gait: Gait, cycles: int, tol: float, rho0: np.ndarray,
-             start: int = 256) -> tuple[np.ndarray, dict[str, np.ndarray], float]:
+             start: int = 128) -> tuple[np.ndarray, dict[str, Any], float]:
     g0 = model.group.identity()
     per = start
     coarse = _reduced_run(model, gait, _steps(gait, cycles, per // 2), rho0, g0)
@@ -356,23 +374,18 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
     p = int(model.l - model.k) if model.has_momentum else 0
     rho0 = np.zeros(p)
     edges, run, err = _reduced(model, gait, n, tol, rho0)
-    i_geo = geometric_phase_line(model, gait, cycles=n)
-    i_dyn = dynamic_phase(model, gait, cycles=n) if model.has_momentum else np.zeros(model.l)
+    # I_GEO and I_DYN by the sixth-order Gauss quadrature on the integrator's nodes (the
+    # independent quadratures of gait_planner.evaluation agree to 1e-8, see the tests).
+    i_geo, i_dyn = run['I_geo'], run['I_dyn']
     samples = _sample_times(gait, n)
     rho_final = None if run['rho'] is None else run['rho'][:, -1]
-    # Classification of one cycle (Sections 6.3-6.4).
-    rho_max, rho_act, geo_act = 0.0, 0.0, 0.0
-    a, b = edges[:-1], edges[1:]
-    tq, wq = gauss_nodes(a, b, 3)
-    tq, wq = tq.ravel(), wq.ravel()
-    rq, rdq = gait.r(tq), gait.r_dot(tq)
-    geo_act = float(np.sum(np.max(np.abs(np.einsum('ijn,jn->in', np.asarray(model.A(rq)),
-                                                   rdq)), axis=0) * wq)) / n
+    # Classification over one cycle (Sections 6.3-6.4).
+    first = int(np.searchsorted(edges, float(gait.period) + 1e-12))
+    geo_act = float(np.sum(run['geo_act'])) / n
+    rho_max, rho_act = 0.0, 0.0
     if run['rho'] is not None:
-        rho_max = float(np.max(np.abs(run['rho'][:, :int(np.searchsorted(
-            edges, float(gait.period) + 1e-12))])))
-        rate = np.einsum('pijn,in,jn->pn', np.asarray(model.Sigma(rq)), rdq, rdq)
-        rho_act = float(np.sum(np.max(np.abs(rate), axis=0) * wq)) / n
+        rho_max = float(np.max(np.abs(run['rho'][:, :first])))
+        rho_act = float(np.sum(run['rho_act'][:first - 1]))
     kind = classify(rho_max, rho_act, i_geo / n, geo_act, bool(model.has_momentum))
     gd_s = None
     if method == 'reduced':

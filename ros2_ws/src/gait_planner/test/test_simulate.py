@@ -11,6 +11,7 @@ import pytest
 
 from gait_planner.catalog import get_description, SYSTEM_IDS
 from gait_planner.errors import GaitError
+from gait_planner.evaluation import dynamic_phase, geometric_phase_line
 from gait_planner.full_dynamics import build_full_dynamics
 from gait_planner.gaits import ExpressionGait, get_gait, library_gaits
 from gait_planner.lie import SE2, SO3
@@ -23,7 +24,8 @@ _CH8 = pytest.mark.xfail(strict=True, reason=(
     'vi_snakeboard with a massive middle link (ch8_robot, m_c = 0.5): the reduced momentum '
     'equation of the model disagrees with the full dynamics (mass matrix and constraints '
     'agree); reported to CORE'))
-LIBRARY = [pytest.param(sid, spec.name, marks=[_CH8] if spec.parameter_set else [])
+LIBRARY = [pytest.param(sid, spec.name, marks=[_CH8] if spec.parameter_set
+                        and spec.claim.gait_class != 'kinematic' else [])
            for sid in SYSTEM_IDS for spec in library_gaits(sid)]
 
 
@@ -44,6 +46,10 @@ def test_reduced_and_full_agree_over_three_cycles(model_of: Callable[..., Any], 
     # T_g L_{g^-1} g_dot, and against I_GEO + I_DYN computed separately.
     assert np.max(np.abs(red.zeta - full.zeta)) < TOL * scale
     assert np.max(np.abs(red.zeta - (red.I_geo + red.I_dyn))) < TOL * scale
+    # I_GEO, I_DYN against the independent quadratures of gait_planner.evaluation
+    assert np.max(np.abs(red.I_geo - geometric_phase_line(model, spec.gait, cycles=3))) \
+        < TOL * scale
+    assert np.max(np.abs(red.I_dyn - dynamic_phase(model, spec.gait, cycles=3))) < TOL * scale
     np.testing.assert_allclose(red.net_matrix, model.group.matrix(red.net), atol=1e-14)
 
 

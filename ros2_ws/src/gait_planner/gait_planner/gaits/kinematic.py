@@ -89,16 +89,23 @@ class Leg:
     start: np.ndarray
     end: np.ndarray
 
-    def curve(self, sigma: np.ndarray, order: int) -> np.ndarray:
-        """Return d^order c / d sigma^order at arclengths sigma, shape (2, N)."""
+    @cached_property
+    def _derivs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         from numpy.polynomial import chebyshev as cheb
 
-        x = 2.0 * np.asarray(sigma, dtype=float) / self.length - 1.0
-        out = []
-        for row in self.coef:
-            c = cheb.chebder(row, order) if order else row
-            out.append(cheb.chebval(x, c) * (2.0 / self.length) ** order)
-        return np.array(out)
+        c0 = self.coef.T                       # (N, 2): both variables in one polynomial
+        c1 = cheb.chebder(c0, 1) * (2.0 / self.length)
+        c2 = cheb.chebder(c0, 2) * (2.0 / self.length) ** 2
+        return c0, c1, c2
+
+    def curve(self, sigma: np.ndarray, order: int) -> np.ndarray:
+        """Return d^order c / d sigma^order at arclengths sigma, shape (2, N)."""
+        x = np.clip(2.0 * np.asarray(sigma, dtype=float).reshape(-1) / self.length - 1.0,
+                    -1.0, 1.0)
+        c = self._derivs[order]                 # (N, 2)
+        k = np.arange(c.shape[0], dtype=float)
+        T = np.cos(np.outer(k, np.arccos(x)))   # T_k(x) = cos(k arccos x)
+        return c.T @ T
 
 
 def _integrate_leg(model: Any, start: np.ndarray, hint: np.ndarray, length: float,
@@ -278,6 +285,22 @@ class KinematicGait(Gait):
                 sdd = L * smooth_step(u, 2) / dur ** 2
                 out[:, sel] = leg.curve(sig, 2) * sd ** 2 + leg.curve(sig, 1) * sdd
         return out
+
+    def _raw_all(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = np.mod(np.asarray(s, dtype=float).reshape(-1), TWO_PI)
+        if s.size != 1:
+            return super()._raw_all(s)
+        knots = self._knots
+        k = int(np.clip(np.searchsorted(knots, s[0], side='right') - 1, 0, len(self._legs) - 1))
+        leg = self._legs[k]
+        dur = knots[k + 1] - knots[k]
+        u = (s - knots[k]) / dur
+        L = leg.length
+        sig = L * smooth_step(u, 0)
+        sd = L * smooth_step(u, 1) / dur
+        sdd = L * smooth_step(u, 2) / dur ** 2
+        c0, c1, c2 = (leg.curve(sig, o) for o in range(3))
+        return c0, c1 * sd, c2 * sd ** 2 + c1 * sdd
 
     def _raw_breaks(self) -> tuple[float, ...]:
         return tuple(float(b) for b in self._knots[:-1])

@@ -221,7 +221,7 @@ def _vi_pd() -> list[GaitSpec]:
 def _ch8() -> list[GaitSpec]:
     sid = 'vi_snakeboard'
     pset = 'ch8_robot'
-    a = 0.35
+    a = 0.3  # the rho = 0 cone of the Ch. 8 robot is narrower than the default's
     r2 = math.sqrt(2.0)
     return [
         GaitSpec(sid, 'ch8_PD_phi', 'Table 8.1 row 1 on the Ch. 8 robot (R = 2L)',

@@ -19,12 +19,12 @@ of every system it prints:
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import time
 from typing import Any
 
 import numpy as np
-import itertools
 
 
 def _baseline(system_id: str, model: Any, gait: Any) -> tuple[np.ndarray, float]:

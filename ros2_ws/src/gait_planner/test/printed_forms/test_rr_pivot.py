@@ -114,22 +114,23 @@ def test_mass_matrix_blocks(reduced, evaluator, tools) -> None:
     assert worst < tools.REL_TOL
 
 
-def test_connection_table_7_3(reduced, evaluator, tools) -> None:
+def test_connection_table_7_3(compiled, tools) -> None:
     """
     A = I^-1 IA equals Table 7.3 for any L, R (erratum 6: D, operators, L/R prefactors).
 
     Erratum 6: D corrected (40 L^6 and the cos(a1 - a2) term), a '-' before the second lines
     of f_2^1, f_3^1 and a '+' before those of f_1^2, f_2^2, f_3^2, and
-    ``A = (1/D)[[f_1^j], [(L/R) f_2^j], [(L/R) f_3^j]]``.
+    ``A = (1/D)[[f_1^j], [(L/R) f_2^j], [(L/R) f_3^j]]``.  Compiled evaluators at five random
+    (L, R), ten shapes each.
     """
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
     rng = np.random.default_rng(713)
     worst = 0.0
-    for r in tools.random_shapes(rng, 2):
+    for _ in range(5):
         p = _params(rng)
-        worst = max(worst, tools.rel_error(ev(rm.A, r, p), printed_A(r[0], r[1], p['L'],
-                                                                     p['R'])))
+        model = compiled(SYSTEM, p)
+        r = tools.random_shapes(rng, 2, count=10)
+        expected = np.stack([printed_A(a1, a2, p['L'], p['R']) for a1, a2 in r], axis=-1)
+        worst = max(worst, tools.rel_error(model.A(r.T), expected))
     assert worst < tools.REL_TOL
 
 

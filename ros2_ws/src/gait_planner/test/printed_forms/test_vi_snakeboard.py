@@ -170,19 +170,20 @@ def test_generalized_momentum(reduced, evaluator, tools) -> None:
     assert worst_p < tools.REL_TOL
 
 
-def test_connection(reduced, evaluator, tools) -> None:
+def test_connection(compiled, tools) -> None:
     """
     Errata 14-15: A = R^2/(2 D_a) [A^i_j] with the third row (A^3_1, A^3_2), any R.
 
     The printed prefactor 1/(2 D_a) is right only for R = 1 (then the ratio is R^2).
+    Compiled evaluators at five random parameter sets, ten shapes each.
     """
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
     rng = np.random.default_rng(7423)
     worst = 0.0
-    for r in tools.random_shapes(rng, 2, keep=_regular):
+    for _ in range(5):
         p = _params(rng)
-        A = ev(rm.A, r, p)
+        model = compiled(SYSTEM, p)
+        r = tools.random_shapes(rng, 2, count=10, keep=_regular).T
+        A = model.A(r)
         worst = max(worst, tools.rel_error(A, printed_A(r[0], r[1], p['L'], p['R'])))
         literal = printed_A(r[0], r[1], p['L'], p['R'], corrected=False)
         np.testing.assert_allclose(A, p['R'] ** 2 * literal, rtol=1e-9, atol=1e-12)

@@ -10,6 +10,7 @@ creates a stable symlink to the pty; ``--fault`` injects faults (``drop=0.1``,
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from typing import Any
@@ -50,6 +51,13 @@ def run(args: argparse.Namespace) -> int:
     if args.device == 'maestro':
         kwargs['crc'] = args.crc
     emulator = EMULATORS[args.device](**kwargs)
+
+    def interrupt(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    # Ctrl-C and SIGTERM both stop it (a shell's background job starts with SIGINT ignored).
+    signal.signal(signal.SIGINT, interrupt)
+    signal.signal(signal.SIGTERM, interrupt)
     with emulator:
         print(emulator.path, flush=True)
         print(f'{args.device} emulator at {args.baud} baud on {emulator.path}; Ctrl-C to stop',

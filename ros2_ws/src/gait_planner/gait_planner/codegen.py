@@ -76,8 +76,8 @@ def evaluator_exprs(model: ReducedModel) -> dict[str, tuple[list[sp.Expr], tuple
     if model.omega_xi.rows:
         out['omega_xi'] = (list(model.omega_xi), model.omega_xi.shape)
         out['omega_r'] = (list(model.omega_r), model.omega_r.shape)
-    if model.Gamma_num is not None and model.momentum_factor is not None:
-        factor = model.momentum_factor
+    if model.Gamma_num is not None:
+        factor = model.momentum_factor if model.momentum_factor is not None else 1
         out['Gamma_parts'] = ([den * factor, norm2, *list(model.Gamma_num)],
                               (2 + model.Gamma_num.rows * model.Gamma_num.cols,))
         out['Omega'] = (list(model.Omega), model.Omega.shape)

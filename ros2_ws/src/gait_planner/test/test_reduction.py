@@ -215,3 +215,46 @@ def test_singular_shapes(system_id, shape, model_of) -> None:
     grid = np.stack([r, r + 0.3], axis=1)
     A = model.A(grid, on_singular='nan')
     assert np.all(np.isnan(A[..., 0])) and np.all(np.isfinite(A[..., 1]))
+
+
+# -- paths the catalog does not exercise -----------------------------------------------------
+def test_integrating_factor_by_integration(derived) -> None:
+    """The sympy.integrate route finds f for a gradient field the unit-row candidate misses."""
+    from gait_planner.reduction.momentum import _integrate_factor
+
+    _need('snakeboard')
+    R = derived('snakeboard')
+    a1, a2 = R.base
+    target = sp.log(2 + sp.cos(a1)) + sp.sin(a2)  # ln f
+    sig = sp.Matrix([-sp.diff(target, a1), -sp.diff(target, a2)])
+    f, method = _integrate_factor(R, sig)
+    assert method.startswith('sympy.integrate')
+    ratio = sp.simplify(f / sp.exp(target))
+    assert ratio.free_symbols == set() and ratio != 0
+
+
+def test_one_wheel_system_has_two_momenta() -> None:
+    """An SE(2) body with one skate: mixed with l - k = 2 (Omega from the null space)."""
+    from gait_planner.description import Body, Parameter, SystemDescription, Wheel
+    from gait_planner.model import compile_description
+
+    a1, a2, mass = symbol('alpha1'), symbol('alpha2'), symbol('M')
+    desc = SystemDescription(
+        id='one_skate', title='one skate', section='-', group='SE(2)', base=(a1, a2),
+        parameters=(Parameter('M', 1.0),),
+        bodies=(Body('hull', mass, mass, (0, 0), 0),
+                Body('arm', mass / 2, mass / 4, (sp.cos(a1), sp.sin(a1)), a1),
+                Body('tail', mass / 3, mass / 5, (-sp.cos(a2), -sp.sin(a2)), a2)),
+        wheels=(Wheel('skate', (sp.Rational(1, 2), 0), a1 / 3),))
+    R = reduce(desc)
+    assert (R.system_type, R.k, R.Omega.shape) == ('mixed', 1, (2, 3))
+    model = compile_description(desc)
+    rng = np.random.default_rng(15)
+    for r in _regular_shapes(model, rng, 10):
+        rd, p = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        xi = -model.A(r) @ rd + model.Gamma(r) @ p
+        w_xi, w_r = model.constraints(r)
+        assert np.allclose(w_xi @ xi + w_r @ rd, 0.0, atol=1e-12)
+        Mt = model.mass_matrix(r)
+        mu = Mt[:3, :3] @ xi + Mt[:3, 3:] @ rd
+        assert np.allclose(model.Omega(r) @ mu, p, atol=1e-12)   # p = Omega (I xi + IA r_dot)

@@ -157,3 +157,36 @@ def test_maestro_pololu_protocol_with_crc_counts_device_crc_errors():
         _stream(link, 0.5, lambda t: [0.25, 0.1])
         assert _wait(lambda: abs(emu.targets_us()[0] - (1500 + 636.62 * 0.25)) < 0.5)
         assert link.status().link_up
+
+
+def test_slow_replies_time_out_and_late_bytes_are_discarded():
+    faults = Faults(reply_delay=0.01)  # slow but within the 0.05 s reply timeout
+    with Ssc32Emulator(faults=faults) as emu, _link('lego_kinematic_snake', emu.path) as link:
+        assert _wait(lambda: link.status().link_up)
+        link.set_streaming(True)
+        _stream(link, 0.3, lambda t: [0.1, 0.0])
+        assert link.status().stats.timeouts == 0
+        faults.reply_delay = 0.09  # beyond the timeout: replies arrive late
+        _stream(link, 0.6, lambda t: [0.2, 0.0])
+        st = link.status()
+        assert st.stats.timeouts > 0 and st.stats.stale_bytes > 0
+        assert st.link_up
+        faults.reply_delay = 0.0
+        _stream(link, 0.3, lambda t: [0.2, 0.0])
+        assert _wait(lambda: link.status().answering)
+        assert _wait(lambda: abs(link.status().measured.positions[0] - 0.2) < 0.02)
+
+
+def test_stalled_motor_does_not_move_and_the_read_back_shows_it():
+    faults = Faults(stall=True)
+    with RoboclawEmulator(baud=38400, faults=faults) as emu, \
+            _link('vi_snakeboard', emu.path) as link:
+        assert _wait(lambda: link.status().link_up, 5.0)
+        link.set_streaming(True)
+        _stream(link, 0.5, lambda t: [0.5, 0.5])
+        assert emu.encoders() == [0.0, 0.0]
+        assert link.status().measured.positions == (0.0, 0.0)
+        assert link.status().commanded[0] > 0.1
+        faults.stall = False
+        _stream(link, 1.0, lambda t: [0.5, 0.5])
+        assert _wait(lambda: abs(link.status().measured.positions[0] - 0.5) < 0.01)

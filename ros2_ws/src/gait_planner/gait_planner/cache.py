@@ -25,6 +25,7 @@ __all__ = [
     'description_key',
     'entry_path',
     'load_entry',
+    'prune_entries',
     'source_digest',
     'store_entry',
 ]
@@ -111,3 +112,16 @@ def store_entry(path: Path, source: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def prune_entries(cache_dir: Path, name: str, keep: Path) -> int:
+    """Remove the other entries of ``name`` (older code or system versions); return count."""
+    removed = 0
+    for path in Path(cache_dir).glob(f'{name}-*.py'):
+        if path != keep and path.stem[len(name) + 1:].isalnum():
+            try:
+                path.unlink()
+                removed += 1
+            except OSError:
+                pass
+    return removed

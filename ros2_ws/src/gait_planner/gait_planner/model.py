@@ -296,6 +296,7 @@ def _build(desc: Any, key: str, path: Path) -> types.ModuleType:
     reduced = reduce(desc)
     source = generate_source(reduced, key=key, meta=_meta(reduced))
     cache.store_entry(path, source)
+    cache.prune_entries(path.parent, path.stem.rsplit('-', 1)[0], path)
     module = cache.load_entry(path, key)
     if module is None:
         raise ModelError(f'could not load the generated model {str(path)!r}.')

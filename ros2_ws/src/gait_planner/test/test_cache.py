@@ -96,3 +96,13 @@ def test_default_cache_dir_environment(monkeypatch, tmp_path) -> None:
     monkeypatch.delenv('XDG_CACHE_HOME')
     monkeypatch.setenv('HOME', str(tmp_path / 'home'))
     assert cache.default_cache_dir() == tmp_path / 'home' / '.cache' / 'gait_planner'
+
+
+def test_stale_entries_are_pruned(tmp_path) -> None:
+    stale = cache.entry_path(tmp_path, 'floating_snake', 'f' * 64)
+    stale.write_text('KEY = "old"\n')
+    other = cache.entry_path(tmp_path, 'floating_snake_variant', 'e' * 64)
+    other.write_text('KEY = "other"\n')
+    load_model('floating_snake', cache_dir=tmp_path)
+    names = [p.name for p in _entries(tmp_path)]
+    assert stale.name not in names and other.name in names and len(names) == 2

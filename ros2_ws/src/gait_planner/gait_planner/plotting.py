@@ -64,11 +64,22 @@ def _ranges(model: Any, gaits: list[Gait]) -> list[tuple[float, float]]:
     return out
 
 
+def _masked(fn: Any, r: np.ndarray) -> Any:
+    """Evaluate ``fn(r)`` with singular shapes masked as NaN when the model supports it."""
+    try:
+        return fn(r, on_singular='nan')
+    except TypeError:
+        return fn(r)
+
+
 def _values(model: Any, what: str, r: np.ndarray) -> np.ndarray:
     if what == 'height':
-        return np.asarray(model.height(r))
+        vals = np.asarray(_masked(model.height, r))
+        if vals.ndim == 0:  # a 1-D base has no height functions (no 2-form)
+            return np.zeros((int(model.l), *np.shape(r)[1:]))
+        return vals
     if what == 'gamma':
-        G = model.gamma(r) if hasattr(model, 'gamma') else None
+        G = _masked(model.gamma, r) if hasattr(model, 'gamma') else None
         if G is None:
             raise GaitError(f'{model.system_id} has no gamma functions (no momentum).')
         return np.asarray(G)
@@ -158,7 +169,7 @@ def plot_functions(model: Any, gaits: list[Gait], out: str | Path, *, what: str 
         fig.suptitle(title)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=90)
+    fig.savefig(out, dpi=60)
     plt.close(fig)
     return out
 
@@ -172,7 +183,7 @@ def plot_connection(model: Any, out: str | Path, *, grid: int = 121) -> Path:
     fig, axes = plt.subplots(nl, m, figsize=(3.6 * m, 3.0 * nl), squeeze=False)
     if m == 1:
         a = np.linspace(*rng[0], 400)
-        A = np.asarray(model.A(a[None, :]))
+        A = np.asarray(_masked(model.A, a[None, :]))
         for i in range(nl):
             axes[i, 0].plot(a, A[i, 0], 'k-')
             axes[i, 0].set_title(f'A^{i + 1}_1')
@@ -181,7 +192,7 @@ def plot_connection(model: Any, out: str | Path, *, grid: int = 121) -> Path:
         base = np.zeros((m, *X.shape))
         base[0], base[1] = X, Y
         with np.errstate(all='ignore'):
-            A = np.asarray(model.A(base))
+            A = np.asarray(_masked(model.A, base))
         for i in range(nl):
             for j in range(m):
                 Z = A[i, j]
@@ -190,7 +201,7 @@ def plot_connection(model: Any, out: str | Path, *, grid: int = 121) -> Path:
                 axes[i, j].set_title(f'A^{i + 1}_{j + 1}')
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=90)
+    fig.savefig(out, dpi=60)
     plt.close(fig)
     return out
 
@@ -232,6 +243,6 @@ def plot_path(model: Any, result: Any, out: str | Path, *, snapshots: int = 8) -
     ax1.set_title('fiber variables')
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=90)
+    fig.savefig(out, dpi=60)
     plt.close(fig)
     return out

@@ -4,7 +4,8 @@ string[] fiber_coordinates
 # Net fiber displacement per cycle, starting at the identity with zero momentum (one entry per
 # fiber coordinate).
 float64[] net_displacement_per_cycle
-# Net fiber displacement after all requested cycles.
+# Net fiber displacement at the end of the planned trajectory (the approach from the current
+# joints and all requested cycles), starting at the identity at rest.
 float64[] net_displacement
 # Geometric phase I_GEO = closed integral of -A dr over one cycle (body frame, eq 6.2).
 float64[] i_geo
@@ -12,5 +13,6 @@ float64[] i_geo
 float64[] i_dyn
 # Gait class: 'kinematic', 'purely_dynamic' or 'kinodynamic' (Sections 6.3-6.4).
 string gait_type
-# Smallest distance (radians in base space) from the gait to the singular set; inf if none.
+# Smallest |singular value| of the model along the trajectory (the core's normalised measure
+# that vanishes on the singular set, CompiledModel.singular_value); inf if none.
 float64 min_singular_distance

@@ -122,3 +122,13 @@ def test_bad_input_is_refused():
         twin.command(0.0, [1.0])
     with pytest.raises(TwinError, match='finite'):
         twin.command(0.0, [math.nan, 0.0])
+
+
+def test_lagged_joint_tracks_a_ramp_with_the_first_order_error():
+    # y' = (u - y) / lag with u = v t: after the transient, y = v (t - lag) exactly.
+    lag, v = 0.05, 0.8
+    twin = DigitalTwin(TurnModel(), JointMap.identity(['a', 'b']), lag=lag, substep=0.0005)
+    for t in np.linspace(0.0, 1.0, 101):
+        state = twin.command(float(t), [v * t, 0.0], [v, 0.0])
+    assert state.joint_positions[0] == pytest.approx(v * (1.0 - lag), abs=2e-3)
+    assert state.joint_velocities[0] == pytest.approx(v, abs=2e-2)

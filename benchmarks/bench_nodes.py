@@ -1,0 +1,263 @@
+"""
+Benchmarks of the node suite (prints figures; no pass/fail).
+
+1. PlanGait round-trip latency over DDS, 200 warm calls per robot (p50, p99; goal p50 < 20 ms).
+2. Executor lateness at 50, 100 and 500 Hz (from its ~/state) against a bare absolute-deadline
+   Python loop run in the same benchmark at the same rate (goal: p50 within 1.5x of the bare
+   loop), and drift: the change of (arrival - stamp) of /joint_commands between the first and
+   the last second of the run (goal < 1 ms), plus ticks against the elapsed time.
+3. Command to /joint_states latency through the mock bridge.
+
+Usage: ``scripts/env python benchmarks/bench_nodes.py [--calls 200] [--duration 20]
+[--robots sim_trikke,...] [--skip plan,executor,mock]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+INSTALL = ROOT / 'ros2_ws' / 'install'
+
+BARE_LOOP = r'''
+import sys, time
+rate, duration = float(sys.argv[1]), float(sys.argv[2])
+period = 1.0 / rate
+t0 = time.monotonic()
+late = []
+k = 0
+while True:
+    deadline = t0 + k * period
+    if deadline > t0 + duration:
+        break
+    now = time.monotonic()
+    if now < deadline:
+        time.sleep(deadline - now)
+    late.append(time.monotonic() - deadline)
+    k += 1
+late.sort()
+print(late[len(late) // 2], late[int(0.99 * (len(late) - 1))], late[-1])
+'''
+
+
+def _exe(package: str, name: str) -> list[str]:
+    return [sys.executable, str(INSTALL / package / 'lib' / package / name)]
+
+
+def _start(argv: list[str]) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+
+
+def _stop(proc: subprocess.Popen[bytes]) -> None:
+    proc.send_signal(2)
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(2)
+
+
+def _spin(node: object) -> tuple[object, threading.Thread]:
+    from rclpy.executors import SingleThreadedExecutor
+
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    return executor, thread
+
+
+def _ms(values: np.ndarray) -> str:
+    p50, p99 = 1e3 * np.percentile(values, [50, 99])
+    return f'p50 {p50:7.3f} ms  p99 {p99:7.3f} ms'
+
+
+def bench_plan(node: object, robots: list[str], calls: int) -> None:
+    """PlanGait round trips per robot (first library gait, 1 cycle)."""
+    from gait_bringup.robot_config import load_robot
+    from gait_interfaces.srv import ListGaits, PlanGait
+
+    proc = _start(_exe('gait_planner', 'planner_node'))
+    try:
+        plan = node.create_client(PlanGait, '/gait_planner/plan_gait')
+        listing = node.create_client(ListGaits, '/gait_planner/list_gaits')
+        if not plan.wait_for_service(timeout_sec=30.0):
+            print('planner did not come up')
+            return
+        print(f'\n== PlanGait round trip over DDS, {calls} warm calls per robot '
+              '(goal p50 < 20 ms)')
+        for robot in robots:
+            gaits = _call(listing, ListGaits.Request(robot=robot)).gaits
+            if not gaits:
+                print(f'{robot:22s} no library gaits')
+                continue
+            request = PlanGait.Request(robot=robot, gait=gaits[0].name, cycles=1)
+            for _ in range(5):
+                first = _call(plan, request)
+            if not first.success:
+                print(f'{robot:22s} {gaits[0].name}: {first.message}')
+                continue
+            times = []
+            for _ in range(calls):
+                t = time.perf_counter()
+                _call(plan, request)
+                times.append(time.perf_counter() - t)
+            knots = len(first.trajectory.points)
+            print(f'{robot:22s} {gaits[0].name:10s} {load_robot(robot).system:16s} '
+                  f'{_ms(np.array(times))}  ({knots} knots)')
+    finally:
+        _stop(proc)
+
+
+def _call(client: object, request: object, timeout: float = 30.0) -> object:
+    future = client.call_async(request)
+    deadline = time.monotonic() + timeout
+    while not future.done():
+        if time.monotonic() > deadline:
+            raise RuntimeError('service call timed out')
+        time.sleep(0.0002)
+    return future.result()
+
+
+def bench_executor(node: object, rates: list[float], duration: float) -> None:
+    """Executor lateness and drift against a bare absolute-deadline loop at each rate."""
+    from gait_interfaces.msg import ExecutorState
+    from sensor_msgs.msg import JointState
+
+    print(f'\n== Executor lateness, {duration:g} s per rate, vs a bare absolute-deadline loop '
+          '(goal: p50 within 1.5x of the bare loop, drift < 1 ms)')
+    for rate in rates:
+        states: list[ExecutorState] = []
+        arrivals: list[tuple[float, float]] = []
+        sub_s = node.create_subscription(ExecutorState, '/gait_executor/state', states.append,
+                                         10)
+
+        def on_command(m: JointState, arrivals: list[tuple[float, float]] = arrivals) -> None:
+            arrivals.append((node.get_clock().now().nanoseconds * 1e-9,
+                             m.header.stamp.sec + m.header.stamp.nanosec * 1e-9))
+
+        sub_c = node.create_subscription(JointState, '/joint_commands', on_command, 100)
+        pub = node.create_publisher(JointState, '/joint_states', 10)
+        proc = _start([*_exe('gait_executor', 'executor_node'), '--ros-args', '-p',
+                       f'rate_hz:={rate!r}', '-p', 'joints:=[a, b]'])
+        try:
+            t_end = time.monotonic() + 30.0
+            while not (states and arrivals) and time.monotonic() < t_end:
+                pub.publish(JointState(name=['a', 'b'], position=[0.0, 0.0]))
+                time.sleep(0.05)
+            t_start = time.monotonic()
+            arrivals.clear()
+            ticks0 = states[-1].ticks + states[-1].misses
+            time.sleep(duration)
+            last = states[-1]
+            elapsed = time.monotonic() - t_start
+        finally:
+            _stop(proc)
+            node.destroy_subscription(sub_s)
+            node.destroy_subscription(sub_c)
+            node.destroy_publisher(pub)
+        bare = subprocess.run([sys.executable, '-c', BARE_LOOP, str(rate), str(duration)],
+                              capture_output=True, text=True, check=True).stdout.split()
+        b50, b99, bmax = (float(v) for v in bare)
+        a = np.array(arrivals)
+        delay = a[:, 0] - a[:, 1]
+        first = np.median(delay[a[:, 1] < a[0, 1] + 1.0])
+        final = np.median(delay[a[:, 1] > a[-1, 1] - 1.0])
+        ticks = last.ticks + last.misses - ticks0
+        print(f'{rate:6.0f} Hz executor: lateness p50 {1e3 * last.lateness_p50:.3f} ms, '
+              f'p99 {1e3 * last.lateness_p99:.3f} ms, max {1e3 * last.lateness_max:.3f} ms, '
+              f'misses {last.misses}; bare loop p50 {1e3 * b50:.3f} ms, p99 {1e3 * b99:.3f} '
+              f'ms, max {1e3 * bmax:.3f} ms; p50 ratio {last.lateness_p50 / b50:.2f}x')
+        print(f'{"":9s} drift of (arrival - stamp) first vs last second '
+              f'{1e3 * (final - first):+.3f} ms; ticks {ticks} in {elapsed:.2f} s '
+              f'(expected {rate * elapsed:.0f}); arrival - stamp {_ms(delay)}')
+
+
+def bench_mock(node: object, count: int = 1000) -> None:
+    """Latency from a /joint_commands message to the /joint_states it causes."""
+    from sensor_msgs.msg import JointState
+
+    received: dict[int, float] = {}
+    node.create_subscription(
+        JointState, '/joint_states',
+        lambda m: received.setdefault(m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec,
+                                      time.perf_counter()), 100)
+    pub = node.create_publisher(JointState, '/joint_commands', 100)
+    proc = _start([*_exe('servo_bridge', 'mock_bridge_node'), '--ros-args', '-p',
+                   'robot:=sim_vi_snakeboard'])
+    try:
+        deadline = time.monotonic() + 30.0
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(1.0)
+        sent: dict[int, float] = {}
+        for k in range(count):
+            ns = node.get_clock().now().nanoseconds
+            msg = JointState(name=['joint1', 'joint2'], position=[0.3 * np.sin(k / 50), 0.0],
+                             velocity=[0.006 * np.cos(k / 50), 0.0])
+            msg.header.stamp.sec, msg.header.stamp.nanosec = ns // 10 ** 9, ns % 10 ** 9
+            sent[ns] = time.perf_counter()
+            pub.publish(msg)
+            time.sleep(0.01)
+        time.sleep(0.5)
+    finally:
+        _stop(proc)
+    # The mock stamps /joint_states with the twin's time (the command stamp, as a float):
+    # match each command to the reply whose stamp is within 10 us.
+    keys = np.array(sorted(received))
+    lat_list = []
+    for k, t in sent.items():
+        i = int(np.searchsorted(keys, k))
+        for j in (i - 1, i):
+            if 0 <= j < keys.size and abs(int(keys[j]) - k) < 10_000:
+                lat_list.append(received[int(keys[j])] - t)
+                break
+    lat = np.array(lat_list)
+    print(f'\n== /joint_commands -> /joint_states through the mock bridge (sim_vi_snakeboard, '
+          f'100 Hz): {lat.size}/{count} answered, {_ms(lat)}, max {1e3 * lat.max():.3f} ms')
+
+
+def main() -> None:
+    """Run the benchmarks."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--calls', type=int, default=200)
+    parser.add_argument('--duration', type=float, default=20.0)
+    parser.add_argument('--robots', default='')
+    parser.add_argument('--rates', default='50,100,500')
+    parser.add_argument('--skip', default='')
+    args = parser.parse_args()
+    os.environ.setdefault('ROS_DOMAIN_ID', '87')
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    import rclpy
+    from gait_bringup.robot_config import list_robots
+
+    rclpy.init()
+    node = rclpy.create_node('bench_nodes')
+    executor, thread = _spin(node)
+    skip = set(args.skip.split(','))
+    try:
+        if 'plan' not in skip:
+            robots = args.robots.split(',') if args.robots else list_robots()
+            bench_plan(node, robots, args.calls)
+        if 'executor' not in skip:
+            bench_executor(node, [float(r) for r in args.rates.split(',')], args.duration)
+        if 'mock' not in skip:
+            bench_mock(node)
+    finally:
+        executor.shutdown()
+        thread.join(5.0)
+        node.destroy_node()
+        rclpy.shutdown()
+
+
+if __name__ == '__main__':
+    main()

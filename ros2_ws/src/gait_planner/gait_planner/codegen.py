@@ -66,7 +66,7 @@ def evaluator_exprs(model: ReducedModel) -> dict[str, tuple[list[sp.Expr], tuple
     norm2 = sp.Integer(1)
     for i in range(S.rows):
         norm2 *= sum(e ** 2 for e in S.row(i))
-    den = model.A_den
+    den = model.A_den if model.A_den_factored is None else model.A_den_factored
     out['singular_parts'] = ([den, norm2], (2,))
     out['A_parts'] = ([den, norm2, *list(model.A_num)], (2 + lfib * m,))
     if m >= 2:

@@ -245,7 +245,7 @@ def test_one_wheel_system_has_two_momenta() -> None:
         bodies=(Body('hull', mass, mass, (0, 0), 0),
                 Body('arm', mass / 2, mass / 4, (sp.cos(a1), sp.sin(a1)), a1),
                 Body('tail', mass / 3, mass / 5, (-sp.cos(a2), -sp.sin(a2)), a2)),
-        wheels=(Wheel('skate', (sp.Rational(1, 2), 0), a1 / 3),))
+        wheels=(Wheel('skate', (sp.Rational(1, 2), 0), a1),))
     R = reduce(desc)
     assert (R.system_type, R.k, R.Omega.shape) == ('mixed', 1, (2, 3))
     model = compile_description(desc)
@@ -258,3 +258,17 @@ def test_one_wheel_system_has_two_momenta() -> None:
         Mt = model.mass_matrix(r)
         mu = Mt[:3, :3] @ xi + Mt[:3, 3:] @ rd
         assert np.allclose(model.Omega(r) @ mu, p, atol=1e-12)   # p = Omega (I xi + IA r_dot)
+
+
+@pytest.mark.parametrize('system_id', ['trikke', 'snakeboard', 'vi_snakeboard'])
+def test_factored_determinant_equals_det_S(system_id, derived) -> None:
+    """``(-1)^(l-1) g (Omega I Omega^T)`` equals det S computed by sympy's Berkowitz det."""
+    _need(system_id)
+    R = derived(system_id)
+    fn = sp.lambdify(R.base + R.parameters,
+                     [R.singular_matrix.det(method='bareiss'), R.A_den_factored], 'numpy')
+    rng = np.random.default_rng(16)
+    defaults = [p.default for p in R.description.parameters]
+    for _ in range(10):
+        a, b = fn(*rng.uniform(-3, 3, R.m), *defaults)
+        assert np.isclose(a, b, rtol=1e-10, atol=1e-13)

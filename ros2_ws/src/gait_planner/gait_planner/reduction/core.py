@@ -35,6 +35,11 @@ from gait_planner.errors import ModelError
 from gait_planner.reduction.kinematics import (
     constraint_rows, fiber_dim, reduced_mass_matrix, tidy)
 
+
+def _expand(expr: sp.Expr) -> sp.Expr:
+    """Expand small expressions (no trigsimp: the connection's entries can be large)."""
+    return tidy(expr, trig=False)
+
 __all__ = ['SYSTEM_TYPES', 'ReducedModel', 'base_pairs', 'reduce']
 
 #: The system types of Table 4.1, in the suite's spelling.
@@ -78,6 +83,9 @@ class ReducedModel:
     A_num: sp.Matrix
     A_den: sp.Expr
     singular_matrix: sp.Matrix
+    #: det S in a factored form, ``(-1)**(l-1) g (Omega_regular I Omega_regular^T)``, equal to
+    #: A_den but accurate near the zeros of Omega_regular (used by the compiled evaluators).
+    A_den_factored: sp.Expr | None = None
     Omega: sp.Matrix | None = None
     Omega_regular: sp.Matrix | None = None
     momentum_factor: sp.Expr | None = None
@@ -218,12 +226,12 @@ def reduce(description: SystemDescription) -> ReducedModel:
         'm_matrix': mm, 'omega_xi': w_xi, 'omega_r': w_r}
     if system_type == 'purely_mechanical':
         den = tidy(I.det(method='berkowitz'))
-        num = (I.adjugate(method='berkowitz') * IA).applyfunc(tidy)
+        num = (I.adjugate(method='berkowitz') * IA).applyfunc(_expand)
         return ReducedModel(**common, A_num=num, A_den=den, singular_matrix=I,
                             notes=('zero momentum assumed: xi = -A r_dot (eq. 4.11)',))
     if system_type == 'principally_kinematic':
         den = tidy(w_xi.det(method='berkowitz'))
-        num = (w_xi.adjugate(method='berkowitz') * w_r).applyfunc(tidy)
+        num = (w_xi.adjugate(method='berkowitz') * w_r).applyfunc(_expand)
         return ReducedModel(**common, A_num=num, A_den=den, singular_matrix=w_xi)
     # Mixed / purely dynamic: S = [omega_xi; Omega I] with the regular Omega row(s).
     if lfib - k == 1:
@@ -250,13 +258,18 @@ def reduce(description: SystemDescription) -> ReducedModel:
         notes.append('l - k > 1: Omega from sympy nullspace; no integrating factor (eq. 5.6 '
                      'covers l - k = 1).')
     S = sp.Matrix.vstack(w_xi, (omega_reg * I).applyfunc(tidy))
-    den = tidy(S.det(method='berkowitz'))
+    den = _expand(S.det(method='berkowitz'))
     adj = S.adjugate(method='berkowitz')
     P, Q = adj[:, :k], adj[:, k:]
-    num = (P * w_r + Q * (omega_reg * IA)).applyfunc(tidy)
-    q_num = Q.applyfunc(tidy)
+    num = (P * w_r + Q * (omega_reg * IA)).applyfunc(_expand)
+    q_num = Q.applyfunc(_expand)
+    den_factored = None
+    if lfib - k == 1:
+        quad = sum(omega_reg[i] * I[i, j] * omega_reg[j]
+                   for i in range(lfib) for j in range(lfib) if I[i, j] != 0)
+        den_factored = (-1) ** (lfib - 1) * g * quad
     model = ReducedModel(**common, A_num=num, A_den=den, singular_matrix=S,
-                         Omega=omega_thesis, Omega_regular=omega_reg, momentum_factor=factor,
+                         A_den_factored=den_factored, Omega=omega_thesis, Omega_regular=omega_reg, momentum_factor=factor,
                          Gamma_num=q_num, notes=tuple(notes))
     if lfib - k != 1:
         return model

@@ -28,7 +28,7 @@ def fiber_dim(group: str) -> int:
     return _FIBER_DIM[group]
 
 
-def tidy(expr: sp.Expr, *, budget: int = 150) -> sp.Expr:
+def tidy(expr: sp.Expr, *, budget: int = 150, trig: bool = True) -> sp.Expr:
     """
     Return a cheaply simplified form of ``expr``: expand, then trigsimp, each if small.
 
@@ -38,7 +38,7 @@ def tidy(expr: sp.Expr, *, budget: int = 150) -> sp.Expr:
     if sp.count_ops(expr) > 4 * budget:
         return expr
     expr = sp.expand(expr)
-    if sp.count_ops(expr) <= budget:
+    if trig and sp.count_ops(expr) <= budget:
         with contextlib.suppress(TypeError, ValueError, NotImplementedError, RecursionError):
             expr = sp.trigsimp(expr)
     return expr

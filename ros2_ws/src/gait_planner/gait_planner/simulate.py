@@ -217,8 +217,9 @@ def _steps(gait: Gait, cycles: int, per_cycle: int) -> np.ndarray:
 def _rho_at(model: Any, gait: Gait, edges: np.ndarray, frac: np.ndarray,
             rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    Return rho at the step edges (p, N+1), at edges[n] + frac*h_n (p, N, len(frac)), and the
-    per-step integral of |rho_dot| (N,), by 6-point Gauss-Legendre on each sub-interval.
+    Return rho at the edges, at edges[n] + frac*h_n, and the per-step integral of |rho_dot|.
+
+    Shapes (p, N+1), (p, N, len(frac)), (N,); 6-point Gauss-Legendre on each sub-interval.
     """
     a, h = edges[:-1], np.diff(edges)
     ends = np.concatenate([[1.0], frac])

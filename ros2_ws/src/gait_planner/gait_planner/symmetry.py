@@ -52,8 +52,8 @@ def _reflections(c: np.ndarray) -> dict[str, np.ndarray]:
 
 def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     ab = b - a
-    u = np.clip(np.einsum('ij,ij->j', p - a, ab) / np.maximum(np.einsum('ij,ij->j', ab, ab),
-                                                               1e-300), 0.0, 1.0)
+    den = np.maximum(np.einsum('ij,ij->j', ab, ab), 1e-300)
+    u = np.clip(np.einsum('ij,ij->j', p - a, ab) / den, 0.0, 1.0)
     return np.linalg.norm(p - (a + u * ab), axis=0)
 
 

@@ -44,8 +44,8 @@ def _sigma_fn(model: Any) -> Any:
     return lambda r: np.asarray(model.Sigma(np.asarray(r, float).reshape(2, 1)))[0, :, :, 0]
 
 
-def null_directions(model: Any, r: np.ndarray, sigma: Any = None) -> tuple[np.ndarray,
-                                                                          np.ndarray]:
+def null_directions(model: Any, r: np.ndarray,
+                    sigma: Any = None) -> tuple[np.ndarray, np.ndarray]:
     """
     Return the two unit null directions of Sigma(r) (each shape (2,)).
 

@@ -151,7 +151,7 @@ def _vi_snakeboard() -> list[GaitSpec]:
                                            f'(-pi/3*sin(2*t) + pi/3*sin(t)){s2}'),
                        'loops straddle a1 = -a2'),
                  expected='fails: erratum 19 (moves along y, does not rotate)'),
-    *_vi_pk(), *_vi_pd(), *_ch8()]
+        *_vi_pk(), *_vi_pd(), *_ch8()]
 
 
 def _vi_pk() -> list[GaitSpec]:

@@ -40,6 +40,7 @@ def _expand(expr: sp.Expr) -> sp.Expr:
     """Expand small expressions (no trigsimp: the connection's entries can be large)."""
     return tidy(expr, trig=False)
 
+
 __all__ = ['SYSTEM_TYPES', 'ReducedModel', 'base_pairs', 'reduce']
 
 #: The system types of Table 4.1, in the suite's spelling.
@@ -269,8 +270,9 @@ def reduce(description: SystemDescription) -> ReducedModel:
                    for i in range(lfib) for j in range(lfib) if I[i, j] != 0)
         den_factored = (-1) ** (lfib - 1) * g * quad
     model = ReducedModel(**common, A_num=num, A_den=den, singular_matrix=S,
-                         A_den_factored=den_factored, Omega=omega_thesis, Omega_regular=omega_reg, momentum_factor=factor,
-                         Gamma_num=q_num, notes=tuple(notes))
+                         A_den_factored=den_factored, Omega=omega_thesis,
+                         Omega_regular=omega_reg, momentum_factor=factor, Gamma_num=q_num,
+                         notes=tuple(notes))
     if lfib - k != 1:
         return model
     sig_rr_c, sig_rp_c, sig_pp_c = momentum_equation(model)

@@ -60,7 +60,7 @@ def listening(context: Any, topics: dict[str, Any]) -> Iterator[dict[str, list]]
 
     for name, msg_type in topics.items():
         # /clock is best effort, as rosbag2's player and rclcpp's ClockQoS have it.
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT
+        qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT
                          if name == '/clock' else ReliabilityPolicy.RELIABLE)
         node.create_subscription(
             msg_type, name, lambda m, n=name: received[n].append((time.monotonic_ns(), m)),
@@ -108,7 +108,10 @@ def test_intervals_follow_the_recording(bag: tuple[Path, list[int]], rate: float
     path, stamps = bag
     with listening(rclpy_context, {'/replay_a': JointState}) as received:
         run_replay(spawn, wait_until, str(path), '--topics', '/replay_a', '--rate', str(rate))
-        time.sleep(0.2)
+        # Delivery may lag the publisher on a loaded machine: wait for the last message.
+        with contextlib.suppress(AssertionError):
+            wait_until(lambda: len(received['/replay_a']) >= len(stamps), 10,
+                       what='all replayed messages')
     got = received['/replay_a']
     ks = [int(m.position[0]) for _, m in got]
     assert ks == list(range(len(stamps))), 'messages lost, duplicated or reordered'

@@ -134,8 +134,10 @@ class ReducedModel:
             for i in range(self.l):
                 if N[i, j] == 0 and N[i, k] == 0:
                     continue
-                H[i, c] = ((sp.diff(N[i, k], r[j]) - sp.diff(N[i, j], r[k])) * d
-                           - (N[i, k] * dd[j] - N[i, j] * dd[k]))
+                raw = ((sp.diff(N[i, k], r[j]) - sp.diff(N[i, j], r[k])) * d
+                       - (N[i, k] * dd[j] - N[i, j] * dd[k]))
+                tidied = tidy(raw)  # keep the smaller form (trigsimp may collapse it)
+                H[i, c] = tidied if sp.count_ops(tidied) < sp.count_ops(raw) else raw
         return H, d ** 2
 
     @property

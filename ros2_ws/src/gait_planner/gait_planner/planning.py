@@ -509,7 +509,7 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     joints = target.joints or JointSpec.identity(tuple(model.base_coordinates))
     # The path at period 2*pi: positions (checked once), rates (scale with the period).
     unit = gait
-    s = np.unique(np.concatenate([np.linspace(0.0, 2 * math.pi, 2001), unit.breakpoints(1)]))
+    s = np.unique(np.concatenate([np.linspace(0.0, 2 * math.pi, 1201), unit.breakpoints(1)]))
     t_min, binding = shortest_period(joints, unit.r_dot(s), unit.r_ddot(s))
     notes = []
     if period_req == 0.0:

@@ -118,7 +118,7 @@ def approach(joints: JointSpec, q0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
     T = float(min_duration)
     last = ''
     while max_duration >= T:
-        t = np.linspace(0.0, T, 401)
+        t = np.linspace(0.0, T, 241)
         q, v, a = quintic(q0, q1, v1, a1, T, t)
         reason = _within(joints, q, v, a)
         if not reason:

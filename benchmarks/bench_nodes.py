@@ -82,7 +82,7 @@ def _ms(values: np.ndarray) -> str:
 
 
 def bench_plan(node: object, robots: list[str], calls: int) -> None:
-    """PlanGait round trips per robot (first library gait, 1 cycle)."""
+    """Measure PlanGait round trips per robot (first library gait, 1 cycle)."""
     from gait_bringup.robot_config import load_robot
     from gait_interfaces.srv import ListGaits, PlanGait
 

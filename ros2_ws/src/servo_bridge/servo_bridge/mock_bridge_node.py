@@ -24,7 +24,10 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from servo_bridge.twin import DigitalTwin, JointMap, TwinError, TwinState
 
-__all__ = ['MockBridgeNode', 'fiber_quaternion', 'main']
+__all__ = ['IDLE_AFTER', 'MockBridgeNode', 'fiber_quaternion', 'main']
+
+#: Seconds without commands after which the twin advances on its own (coasting, holding).
+IDLE_AFTER = 0.5
 
 
 def fiber_quaternion(group: str, pose: Any) -> tuple[float, float, float, float]:
@@ -138,7 +141,9 @@ class MockBridgeNode(Node):
     def idle_callback(self) -> None:
         """Advance the twin (coasting) and publish when no commands arrive."""
         now = self._now()
-        if now - self._last_command_wall < 2.0 * self._idle_period:
+        # Only when the commands have stopped (not a DDS hiccup): the twin cannot go back in
+        # time for a late command once it has advanced on its own.
+        if now - self._last_command_wall < max(IDLE_AFTER, 2.0 * self._idle_period):
             return
         with self._lock:
             state = self.twin.advance(now)

@@ -267,22 +267,20 @@ def momentum_along(model: Any, gait: Gait, t: np.ndarray, *, rho0: float | np.nd
     :param gait: the gait.
     :param t: sorted sample times starting at or after 0.
     :param rho0: rho(0).
-    :param order: Gauss-Legendre points per interval between consecutive samples (the
+    :param order: unused (kept for compatibility): rho comes from
+        :func:`gait_planner.momentum_path.rho_on_steps` (6-point rules per interval; the
         samples must include the breakpoints for full accuracy).
     :returns: array (l-k, N), or None for a system without momentum.
     """
     if not getattr(model, 'has_momentum', False):
         return None
+    from gait_planner.momentum_path import rho_on_steps
+
     t = np.asarray(t, dtype=float)
     grid = np.concatenate([[0.0], t]) if t[0] > 0 else t
-    nodes, weights = gauss_nodes(grid[:-1], grid[1:], order)
-    flat = nodes.ravel()
-    rd = gait.r_dot(flat)
-    S = np.asarray(model.Sigma(gait.r(flat)))
-    rate = np.einsum('pijn,in,jn->pn', S, rd, rd)
-    inc = (rate.reshape(rate.shape[0], *nodes.shape) * weights).sum(axis=2)
-    rho = np.concatenate([np.zeros((rate.shape[0], 1)), np.cumsum(inc, axis=1)], axis=1)
-    rho = rho + np.reshape(np.asarray(rho0, dtype=float), (-1, 1))
+    p = int(model.l - model.k)
+    start = np.broadcast_to(np.asarray(rho0, dtype=float).ravel(), (p,)).copy()
+    rho, _, _ = rho_on_steps(model, gait.r, gait.r_dot, grid, np.zeros(0), start)
     return rho[:, -t.size:]
 
 

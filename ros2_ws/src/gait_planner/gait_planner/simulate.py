@@ -21,15 +21,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+import itertools
 import math
 from typing import Any
 
 import numpy as np
 
 from gait_planner.errors import GaitError
-from gait_planner.evaluation import classify, gauss_nodes
+from gait_planner.evaluation import classify
 from gait_planner.gaits.base import Gait
-import itertools
 
 __all__ = [
     'MAX_CYCLES',
@@ -216,28 +216,9 @@ def _steps(gait: Gait, cycles: int, per_cycle: int) -> np.ndarray:
 
 def _rho_at(model: Any, gait: Gait, edges: np.ndarray, frac: np.ndarray,
             rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """
-    Return rho at the edges, at edges[n] + frac*h_n, and the per-step integral of |rho_dot|.
-
-    Shapes (p, N+1), (p, N, len(frac)), (N,); 6-point Gauss-Legendre on each sub-interval.
-    """
-    a, h = edges[:-1], np.diff(edges)
-    ends = np.concatenate([[1.0], frac])
-    starts = np.repeat(a, ends.size)
-    stops = (a[:, None] + h[:, None] * ends[None, :]).ravel()
-    nodes, weights = gauss_nodes(starts, stops, 6)
-    flat = nodes.ravel()
-    rd = gait.r_dot(flat)
-    S = np.asarray(model.Sigma(gait.r(flat)))
-    rate = np.einsum('pijn,in,jn->pn', S, rd, rd)
-    p = rate.shape[0]
-    rate = rate.reshape(p, *nodes.shape)
-    seg = (rate * weights).sum(axis=2).reshape(p, a.size, ends.size)
-    act = (np.max(np.abs(rate), axis=0) * weights).sum(axis=1).reshape(a.size, ends.size)[:, 0]
-    at_edges = np.concatenate([np.zeros((p, 1)), np.cumsum(seg[:, :, 0], axis=1)], axis=1)
-    at_edges += rho0[:, None]
-    inner = at_edges[:, :-1, None] + seg[:, :, 1:]
-    return at_edges, inner, act
+    """Return rho at the edges, inside the steps and |rho_dot| per step (momentum_path)."""
+    from gait_planner.momentum_path import rho_on_steps
+    return rho_on_steps(model, gait.r, gait.r_dot, edges, frac, rho0)
 
 
 _W3 = np.array([5.0, 8.0, 5.0]) / 18.0
@@ -488,16 +469,8 @@ def predict_motion(model: Any, t: np.ndarray, r: np.ndarray, *, r_dot: np.ndarra
     xi = -np.einsum('ijn,jn->in', np.asarray(model.A(rn)), rdn)
     rho_edges = None
     if p:
-        nodes, weights = gauss_nodes(np.repeat(a, 4), (a[:, None] + h[:, None] * np.concatenate(
-            [[1.0], _C3])[None, :]).ravel(), 8)
-        flat = nodes.ravel()
-        rd = dspline(flat)
-        S = np.asarray(model.Sigma(spline(flat)))
-        rate = np.einsum('pijn,in,jn->pn', S, rd, rd)
-        seg = (rate.reshape(p, *nodes.shape) * weights).sum(axis=2).reshape(p, a.size, 4)
-        rho_edges = np.concatenate([np.zeros((p, 1)), np.cumsum(seg[:, :, 0], axis=1)], 1)
-        rho_edges += rho0v[:, None]
-        rho_in = rho_edges[:, :-1, None] + seg[:, :, 1:]
+        from gait_planner.momentum_path import rho_on_steps
+        rho_edges, rho_in, _ = rho_on_steps(model, spline, dspline, edges, _C3, rho0v)
         xi = xi + np.einsum('ipn,pn->in', np.asarray(model.Gamma_bar(rn)),
                             rho_in.reshape(p, -1))
     xi3 = xi.T.reshape(a.size, 3, -1)

@@ -20,13 +20,7 @@ from gait_planner.simulate import (
 )
 
 TOL = 1e-8
-_CH8 = pytest.mark.xfail(strict=True, reason=(
-    'vi_snakeboard with a massive middle link (ch8_robot, m_c = 0.5): the reduced momentum '
-    'equation of the model disagrees with the full dynamics (mass matrix and constraints '
-    'agree); reported to CORE'))
-LIBRARY = [pytest.param(sid, spec.name, marks=[_CH8] if spec.parameter_set
-                        and spec.claim.gait_class != 'kinematic' else [])
-           for sid in SYSTEM_IDS for spec in library_gaits(sid)]
+LIBRARY = [(sid, spec.name) for sid in SYSTEM_IDS for spec in library_gaits(sid)]
 
 
 def _spec(sid: str, name: str) -> Any:

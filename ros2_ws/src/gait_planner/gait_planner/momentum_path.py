@@ -1,0 +1,200 @@
+"""
+The scaled momentum along a prescribed shape path (eqs. 5.4, 5.7-5.9), on an integrator grid.
+
+With rho = f p and the exact momentum equation (design/reduction.md step 6)
+``p_dot = r_dot^T sigma_rr r_dot + (sigma_rp . r_dot) p`` (sigma_pp = 0), rho obeys::
+
+    rho_dot = r_dot^T Sigma r_dot + (c(r) . r_dot) rho,    c = sigma_rp + grad(f)/f.
+
+When f is an integrating factor (d ln f = -sigma_rp, eq. 5.7) c vanishes and rho is a plain
+quadrature of r_dot^T Sigma r_dot (the fast path: 6-point Gauss-Legendre on every
+sub-interval). When it is not (no exact integrating factor exists, e.g. the VI snakeboard with
+a massive middle link, where curl(sigma_rp) != 0) the residual term is kept and the linear ODE
+is solved by 6-stage Gauss collocation on every step (order 12 at the step ends, stage order 7
+inside), so the reduced route stays exact. c is formed from the model's ``sigma_rp`` and
+``integrating_factor`` evaluators (grad f by central differences, h = 1e-6).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+
+__all__ = ['RESIDUAL_TOL', 'residual_coefficient', 'rho_on_steps']
+
+#: c counts as zero (f is an integrating factor) when max|c| <= RESIDUAL_TOL along the path.
+RESIDUAL_TOL = 1e-7
+_FD = 1e-6
+
+
+def _raw(model: Any, name: str, r: np.ndarray) -> np.ndarray | None:
+    """Evaluate a model function without its singular-set masking (NaN where 0/0)."""
+    call = getattr(model, '_call', None)
+    if call is not None and getattr(model, '_has', lambda _n: False)(name):
+        with np.errstate(all='ignore'):
+            return np.asarray(call(name, r)[0], dtype=float)
+    fn = getattr(model, name, None)
+    if fn is None:
+        return None
+    out = fn(r)
+    return None if out is None else np.asarray(out, dtype=float)
+
+
+def _coefficient_at(model: Any, r: np.ndarray) -> np.ndarray | None:
+    srp = _raw(model, 'sigma_rp', r)
+    f0 = _raw(model, 'integrating_factor', r)
+    if srp is None or f0 is None:
+        return None
+    m, n = r.shape
+    srp = srp.reshape(-1, m, n)
+    f0 = f0.reshape(-1)
+    grad = np.empty((m, n))
+    with np.errstate(all='ignore'):
+        for i in range(m):
+            e = np.zeros((m, 1))
+            e[i] = _FD
+            fp = _raw(model, 'integrating_factor', r + e).reshape(-1)
+            fm = _raw(model, 'integrating_factor', r - e).reshape(-1)
+            grad[i] = (fp - fm) / (2 * _FD) / f0
+    return srp + grad[None]
+
+
+def residual_coefficient(model: Any, r: np.ndarray) -> np.ndarray | None:
+    """
+    Return c = sigma_rp + grad(f)/f at shapes r (m, N), shape (p, m, N), or None if unknown.
+
+    c is smooth, but both terms blow up where the normalisation of the momentum row does
+    (sin a1 = 0 for the snakeboard, a1 = a2 for the VI snakeboard): there it is evaluated
+    as the mean of its values at r +- 1e-4 along the first base direction.
+
+    :param model: a CompiledModel with momentum.
+    :param r: shapes, (m, N).
+    """
+    r = np.asarray(r, dtype=float)
+    with np.errstate(all='ignore'):
+        return _regularised(model, r)
+
+
+def _regularised(model: Any, r: np.ndarray) -> np.ndarray | None:
+    c = _coefficient_at(model, r)
+    if c is None:
+        return None
+    bad = ~np.all(np.isfinite(c) & (np.abs(c) < 1e6), axis=(0, 1))
+    if np.any(bad):
+        d = np.zeros((r.shape[0], 1))
+        d[0] = 1e-4
+        d[-1] = 0.7e-4
+        fix = 0.5 * (_coefficient_at(model, r[:, bad] + d) + _coefficient_at(model, r[:, bad] - d))
+        c[:, :, bad] = fix
+    return c
+
+
+@lru_cache(maxsize=4)
+def _collocation(s: int, theta: tuple[float, ...]) -> tuple[np.ndarray, ...]:
+    """Gauss collocation: nodes c, matrix A, weights b, and W (rows: integrals to theta)."""
+    x, _ = np.polynomial.legendre.leggauss(s)
+    c = 0.5 * (x + 1.0)
+    A = np.empty((s, s))
+    b = np.empty(s)
+    W = np.empty((len(theta), s))
+    for j in range(s):
+        others = np.delete(c, j)
+        poly = np.polynomial.Polynomial.fromroots(others) / np.prod(c[j] - others)
+        integ = poly.integ()
+        A[:, j] = integ(c) - integ(0.0)
+        b[j] = integ(1.0) - integ(0.0)
+        W[:, j] = integ(np.asarray(theta)) - integ(0.0)
+    return c, A, b, W
+
+
+def rho_on_steps(model: Any, r_fn: Callable[[np.ndarray], np.ndarray],
+                 rd_fn: Callable[[np.ndarray], np.ndarray], edges: np.ndarray,
+                 frac: np.ndarray, rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray,
+                                                              np.ndarray]:
+    """
+    Return rho at the step edges, at edges[n] + frac*h_n, and the per-step integral of |rho_dot|.
+
+    :param model: a CompiledModel with momentum.
+    :param r_fn: shape path, t (N,) -> (m, N).
+    :param rd_fn: its time derivative.
+    :param edges: step edges (N+1,).
+    :param frac: fractions of a step where rho is wanted.
+    :param rho0: rho at edges[0], shape (p,).
+    :returns: arrays of shape (p, N+1), (p, N, len(frac)), (N,).
+    """
+    a, h = edges[:-1], np.diff(edges)
+    # Does the residual term matter along this path?  (sampled at the step midpoints)
+    mid = a + 0.5 * h
+    probe = mid[:: max(1, mid.size // 32)]
+    c_probe = residual_coefficient(model, r_fn(probe))
+    finite = None if c_probe is None else np.abs(c_probe[np.isfinite(c_probe)])
+    if finite is None or finite.size == 0 or float(np.max(finite)) <= RESIDUAL_TOL:
+        return _quadrature(model, r_fn, rd_fn, edges, frac, rho0)
+    return _collocated(model, r_fn, rd_fn, edges, frac, rho0)
+
+
+def _quadrature(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.ndarray,
+                rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    a, h = edges[:-1], np.diff(edges)
+    ends = np.concatenate([[1.0], frac])
+    starts = np.repeat(a, ends.size)
+    stops = (a[:, None] + h[:, None] * ends[None, :]).ravel()
+    x, w = np.polynomial.legendre.leggauss(6)
+    half = 0.5 * (stops - starts)[:, None]
+    nodes = starts[:, None] + half * (x + 1.0)
+    weights = half * w
+    flat = nodes.ravel()
+    rd = rd_fn(flat)
+    S = np.asarray(model.Sigma(r_fn(flat)))
+    rate = np.einsum('pijn,in,jn->pn', S, rd, rd)
+    p = rate.shape[0]
+    rate = rate.reshape(p, *nodes.shape)
+    seg = (rate * weights).sum(axis=2).reshape(p, a.size, ends.size)
+    act = (np.max(np.abs(rate), axis=0) * weights).sum(axis=1).reshape(a.size, ends.size)[:, 0]
+    at_edges = np.concatenate([np.zeros((p, 1)), np.cumsum(seg[:, :, 0], axis=1)], axis=1)
+    at_edges += rho0[:, None]
+    inner = at_edges[:, :-1, None] + seg[:, :, 1:]
+    return at_edges, inner, act
+
+
+def _collocated(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.ndarray,
+                rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    s = 6
+    a, h = edges[:-1], np.diff(edges)
+    c, A, b, W = _collocation(s, tuple(float(v) for v in frac))
+    t = (a[:, None] + h[:, None] * c[None, :]).ravel()
+    r, rd = r_fn(t), rd_fn(t)
+    S = np.asarray(model.Sigma(r))
+    src = np.einsum('pijn,in,jn->pn', S, rd, rd)            # r_dot^T Sigma r_dot
+    coef = residual_coefficient(model, r)
+    beta = np.einsum('pin,in->pn', coef, rd)                 # c . r_dot
+    if not np.all(np.isfinite(beta)):
+        from gait_planner.errors import GaitError
+        raise GaitError(f'{model.system_id}: the momentum residual is not finite on the path.')
+    p = src.shape[0]
+    if p != 1:
+        from gait_planner.errors import GaitError
+        raise GaitError('the residual momentum term is implemented for one momentum only.')
+    n = a.size
+    src = src[0].reshape(n, s)
+    beta = beta[0].reshape(n, s)
+    # Stage equations: Y = rho_n 1 + h A (src + beta Y)  =>  (I - h A diag(beta)) Y = ...
+    M = np.eye(s)[None] - h[:, None, None] * A[None] * beta[:, None, :]
+    rhs = np.stack([np.ones((n, s)), h[:, None] * (src @ A.T)], axis=-1)   # (n, s, 2)
+    sol = np.linalg.solve(M, rhs)                            # Y = P rho_n + Q
+    P, Q = sol[..., 0], sol[..., 1]
+    gain = 1.0 + h * np.einsum('j,nj->n', b, beta * P)
+    shift = h * np.einsum('j,nj->n', b, src + beta * Q)
+    rho = np.empty(n + 1)
+    rho[0] = float(rho0[0])
+    for k in range(n):
+        rho[k + 1] = gain[k] * rho[k] + shift[k]
+    Y = P * rho[:-1, None] + Q
+    f = src + beta * Y                                       # rho_dot at the stages
+    inner = rho[:-1, None] + h[:, None] * (f @ W.T)
+    act = h * np.einsum('j,nj->n', b, np.abs(f))
+    return rho[None], inner[None], act

@@ -277,11 +277,15 @@ def momentum_along(model: Any, gait: Gait, t: np.ndarray, *, rho0: float | np.nd
     from gait_planner.momentum_path import rho_on_steps
 
     t = np.asarray(t, dtype=float)
-    grid = np.concatenate([[0.0], t]) if t[0] > 0 else t
+    end = float(t[-1])
+    cycles = max(1, math.ceil(end / float(gait.period) - 1e-12))
+    fine = np.arange(0.0, end, float(gait.period) / 512)
+    brk = gait.breakpoints(cycles)
+    grid = np.unique(np.concatenate([[0.0], fine, brk[brk <= end], t]))
     p = int(model.l - model.k)
     start = np.broadcast_to(np.asarray(rho0, dtype=float).ravel(), (p,)).copy()
     rho, _, _ = rho_on_steps(model, gait.r, gait.r_dot, grid, np.zeros(0), start)
-    return rho[:, -t.size:]
+    return rho[:, np.searchsorted(grid, t)]
 
 
 def dynamic_phase(model: Any, gait: Gait, *, cycles: int = 1, panels: int = 64,

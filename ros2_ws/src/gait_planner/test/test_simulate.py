@@ -11,7 +11,7 @@ import pytest
 
 from gait_planner.catalog import get_description, SYSTEM_IDS
 from gait_planner.errors import GaitError
-from gait_planner.evaluation import dynamic_phase, geometric_phase_line
+from gait_planner.evaluation import dynamic_phase, geometric_phase_line, momentum_along
 from gait_planner.full_dynamics import build_full_dynamics
 from gait_planner.gaits import ExpressionGait, get_gait, library_gaits
 from gait_planner.lie import SE2, SO3
@@ -163,3 +163,26 @@ def test_predict_motion_matches_simulate_and_constant_momentum(
     xi = np.asarray(model.Gamma_bar(r0[:, None]))[:, 0, 0] * rho0
     np.testing.assert_allclose(pred.g[-1], SE2.exp(xi * 2.0), atol=1e-12)
     np.testing.assert_allclose(pred.rho[0], rho0, atol=1e-14)
+
+
+def test_rho_follows_the_full_dynamics_momentum_with_a_massive_middle_link(
+        model_of: Callable[..., Any]) -> None:
+    """rho = f p with p = Omega (I xi + IA r_dot) from the full route (erratum 22 robot)."""
+    from gait_planner.momentum_path import residual_coefficient
+
+    model = model_of('vi_snakeboard', {'m_c': 0.5, 'j_c': 0.05})
+    gait = ExpressionGait(expressions=('3*pi/4*sin(t)', 'sin(t) + 0.2'))
+    coef = residual_coefficient(model, gait.r(np.linspace(0.1, 6.0, 9)))
+    assert np.max(np.abs(coef)) > 1e-3  # no exact integrating factor for these parameters
+    red = simulate(model, gait)
+    full = simulate(model, gait, method='full')
+    np.testing.assert_allclose(red.net, full.net, atol=1e-8)
+    for k in range(5, full.t.size - 1, 23):
+        r = full.r[:, k:k + 1]
+        xi = SE2.lifted_action(full.g[k]) @ full.g_dot[k]
+        M = np.asarray(model.mass_matrix(r)).reshape(5, 5)
+        omega = np.asarray(model.Omega(r)).reshape(-1)
+        p = omega @ (M[:3, :3] @ xi + M[:3, 3:] @ gait.r_dot(full.t[k]))
+        f = float(np.asarray(model.integrating_factor(r)).ravel()[0])
+        rho = momentum_along(model, gait, np.array([full.t[k]]))[0, 0]
+        assert abs(f * p - rho) < 1e-8 * (1 + abs(f * p))

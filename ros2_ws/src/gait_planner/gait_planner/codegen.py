@@ -88,6 +88,7 @@ def evaluator_exprs(model: ReducedModel) -> dict[str, tuple[list[sp.Expr], tuple
         out['integrating_factor'] = ([model.f], ())
         out['Sigma'] = (list(model.Sigma), (m, m))
         out['Gamma_bar'] = (list(model.Gamma_bar), (lfib,))
+        out['momentum_residual'] = (list(model.momentum_residual), (m,))
     return out
 
 

@@ -65,6 +65,10 @@ class CompiledModel:
     k: int
     has_momentum: bool
     joint_limits: tuple[tuple[float, float], ...] | None
+    #: True if f is an integrating factor for these parameter values (eq. 5.7: the residual
+    #: c = sigma_rp + d ln f/dr vanishes), False if rho_dot needs the (c . r_dot) rho term,
+    #: None without momentum.
+    integrating_factor_exact: bool | None
     meta: Mapping[str, Any] = field(repr=False)
     _module: types.ModuleType = field(repr=False)
 
@@ -260,13 +264,36 @@ class CompiledModel:
             xi = xi + np.einsum('ij...,j...->i...', Gb, rho_arr)
         return xi
 
-    def rho_dot(self, r: object, r_dot: object) -> np.ndarray | None:
-        """Return ``r_dot^T Sigma r_dot`` (eq. 5.8), shape (l-k, ...), or None."""
+    def momentum_residual(self, r: object, *, on_singular: str = 'raise',
+                          tol: float = _DEFAULT_TOL) -> np.ndarray | None:
+        """
+        Return ``c = sigma_rp + d ln f/dr``, shape (l-k, m, ...), or None without momentum.
+
+        Zero when f is an integrating factor (eq. 5.7); in general
+        ``rho_dot = r_dot^T Sigma r_dot + (c . r_dot) rho`` holds exactly.  Built from the
+        regular momentum row, so it stays finite where only Omega's normalisation is singular.
+        """
+        if not self._has('momentum_residual'):
+            return None
+        return self._plain('momentum_residual', r, on_singular, tol)[None]
+
+    def rho_dot(self, r: object, r_dot: object, rho: object | None = None) -> np.ndarray | None:
+        """
+        Return ``r_dot^T Sigma r_dot`` (eq. 5.8), shape (l-k, ...), or None.
+
+        With ``rho`` given, the residual term ``(c . r_dot) rho`` of
+        :meth:`momentum_residual` is added, which makes the equation exact also when f is
+        not an integrating factor (``integrating_factor_exact`` False).
+        """
         Sig = self.Sigma(r)
         if Sig is None:
             return None
         rd = np.asarray(r_dot, dtype=float)
-        return np.einsum('cjk...,j...,k...->c...', Sig, rd, rd)
+        out = np.einsum('cjk...,j...,k...->c...', Sig, rd, rd)
+        if rho is not None and not self.integrating_factor_exact:
+            c = self.momentum_residual(r)
+            out = out + np.einsum('cj...,j...->c...', c, rd) * np.asarray(rho, dtype=float)
+        return out
 
 
 # -- construction ---------------------------------------------------------------------------
@@ -285,6 +312,7 @@ def _meta(model: Any) -> dict[str, Any]:
                                                                 for x in desc.joint_limits],
         'system_type': model.system_type, 'l': model.l, 'm': model.m, 'k': model.k,
         'has_momentum': model.has_momentum, 'f_method': model.f_method,
+        'f_exact_at_defaults': model.f_exact,
         'notes': list(model.notes), 'description_notes': desc.notes,
     }
 
@@ -301,6 +329,20 @@ def _build(desc: Any, key: str, path: Path) -> types.ModuleType:
     if module is None:
         raise ModelError(f'could not load the generated model {str(path)!r}.')
     return module
+
+
+def _residual_vanishes(module: types.ModuleType, m: int, values: list[float]) -> bool | None:
+    """Return whether the momentum residual c vanishes at random regular shapes."""
+    fn = getattr(module, 'momentum_residual', None)
+    if fn is None:
+        return None
+    rng = np.random.default_rng(2024)
+    r = rng.uniform(-np.pi, np.pi, (m, 64))
+    with np.errstate(all='ignore'):
+        den, norm2 = module.singular_parts(*r, *values)
+        c = fn(*r, *values)
+    ok = (den * den > 1e-6 * norm2) & np.all(np.isfinite(c), axis=0)
+    return bool(np.all(np.abs(c[:, ok]) <= 1e-8))
 
 
 def _instantiate(module: types.ModuleType, params: Mapping[str, float] | None,
@@ -320,6 +362,7 @@ def _instantiate(module: types.ModuleType, params: Mapping[str, float] | None,
         system_type=meta['system_type'], l=meta['l'], m=meta['m'], k=meta['k'],
         has_momentum=meta['has_momentum'],
         joint_limits=None if limits is None else tuple(tuple(x) for x in limits),
+        integrating_factor_exact=_residual_vanishes(module, meta['m'], list(values.values())),
         meta=meta, _module=module)
 
 

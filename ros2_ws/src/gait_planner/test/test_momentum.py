@@ -112,12 +112,13 @@ def _simulate_full(desc, model, path, t1: float):
     return sol.t, sol.y, shape, fM, prm
 
 
-@pytest.mark.parametrize('system_id', sorted(PATHS))
-def test_momentum_equation_matches_full_lagrange(system_id, model_of) -> None:
+@pytest.mark.parametrize(('system_id', 'parameter_set'), [
+    *[(sid, None) for sid in sorted(PATHS)], ('vi_snakeboard', 'ch8_robot')])
+def test_momentum_equation_matches_full_lagrange(system_id, parameter_set, model_of) -> None:
     if system_id not in available_system_ids():
         pytest.skip(f'catalog module {system_id}.py not present yet')
     desc = get_description(system_id)
-    model = model_of(system_id)
+    model = model_of(system_id, parameter_set=parameter_set)
     path = PATHS[system_id]
     ts, Y, shape, fM, prm = _simulate_full(desc, model, path, 2.0)
     grp = model.group
@@ -139,7 +140,7 @@ def test_momentum_equation_matches_full_lagrange(system_id, model_of) -> None:
         r, rd, _ = shape(t)
         srr = model.sigma_rr(r)[0]
         srp = model.sigma_rp(r)[0]
-        rho_dot = model.rho_dot(r, rd)[0]
+        rho_dot = model.rho_dot(r, rd, z[1])[0]   # includes (c . r_dot) rho if c != 0
         return [rd @ srr @ rd + (srp @ rd) * z[0], rho_dot]
 
     f0 = float(model.integrating_factor(rs[0]))
@@ -154,3 +155,26 @@ def test_momentum_equation_matches_full_lagrange(system_id, model_of) -> None:
     for i in range(0, len(ts), 10):
         xi = model.reconstruct(rs[i], rds[i], red.y[1, i])
         assert np.allclose(xi, xi_full[i], atol=1e-7)
+
+
+def test_massive_middle_link_has_no_integrating_factor(model_of) -> None:
+    """
+    Check that with a massive middle link (ch8_robot) sigma_rp is not a gradient.
+
+    The residual c = sigma_rp + d ln f/dr then has a non-zero curl, so no choice of f makes
+    it vanish (eq. 5.8 needs an integrating factor); the thesis' model (m_c = j_c = 0) has one.
+    """
+    if 'vi_snakeboard' not in available_system_ids():
+        pytest.skip('catalog module vi_snakeboard.py not present yet')
+    thesis = model_of('vi_snakeboard')
+    robot = model_of('vi_snakeboard', parameter_set='ch8_robot')
+    assert thesis.integrating_factor_exact is True
+    assert robot.integrating_factor_exact is False
+    h = 1e-5
+    r = np.array([0.5, -0.3])
+    e1, e2 = np.array([h, 0.0]), np.array([0.0, h])
+    for model, curl_zero in ((thesis, True), (robot, False)):
+        c = model.momentum_residual
+        dc1_d2 = (c(r + e2)[0, 0] - c(r - e2)[0, 0]) / (2 * h)
+        dc2_d1 = (c(r + e1)[0, 1] - c(r - e1)[0, 1]) / (2 * h)
+        assert (abs(dc1_d2 - dc2_d1) < 1e-7) == curl_zero

@@ -227,8 +227,8 @@ def test_integrating_factor_by_integration(derived) -> None:
     a1, a2 = R.base
     target = sp.log(2 + sp.cos(a1)) + sp.sin(a2)  # ln f
     sig = sp.Matrix([-sp.diff(target, a1), -sp.diff(target, a2)])
-    f, method = _integrate_factor(R, sig)
-    assert method.startswith('sympy.integrate')
+    f, _, method, exact = _integrate_factor(R, sig)
+    assert method.startswith('sympy.integrate') and exact
     ratio = sp.simplify(f / sp.exp(target))
     assert ratio.free_symbols == set() and ratio != 0
 
@@ -272,3 +272,15 @@ def test_factored_determinant_equals_det_S(system_id, derived) -> None:
     for _ in range(10):
         a, b = fn(*rng.uniform(-3, 3, R.m), *defaults)
         assert np.isclose(a, b, rtol=1e-10, atol=1e-13)
+
+
+def test_non_gradient_sigma_keeps_the_residual(derived) -> None:
+    """Without an integrating factor the unit-row candidate is kept and flagged inexact."""
+    from gait_planner.reduction.momentum import _integrate_factor
+
+    _need('snakeboard')
+    R = derived('snakeboard')
+    a2 = R.base[1]
+    sig = sp.Matrix([sp.sin(a2), 0])  # curl != 0: not a gradient
+    _, grad_log_f, method, exact = _integrate_factor(R, sig)
+    assert not exact and 'residual' in method and grad_log_f.shape == (2, 1)

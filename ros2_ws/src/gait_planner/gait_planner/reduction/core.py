@@ -96,6 +96,10 @@ class ReducedModel:
     sigma_pp: sp.Expr | None = None
     f: sp.Expr | None = None
     f_method: str = ''
+    #: True if f is an integrating factor at parameters near the defaults (c = 0).
+    f_exact: bool = False
+    #: c = sigma_rp + d ln f/dr (m, 1): rho_dot = r_dot^T Sigma r_dot + (c . r_dot) rho.
+    momentum_residual: sp.Matrix | None = None
     Sigma: sp.Matrix | None = None
     Gamma_bar: sp.Matrix | None = None
     notes: tuple[str, ...] = field(default_factory=tuple)

@@ -19,9 +19,13 @@ then converted to the description's normalisation ``Omega = k Omega_regular``:
 The integrating factor f_c (``d ln f_c/dr = -sigma_rp_c``) is found by, in order:
 (1) the candidate ``f_c = (Omega_regular I Omega_regular^T)^(-1/2)`` (the momentum of the
 unit row in the metric of I), accepted only if it satisfies the defining equation at random
-shapes and parameters to 1e-9; (2) ``sympy.integrate`` of the components (1-D base or a
-gradient field), also checked numerically.  ``rho = f p``, ``Sigma = f sigma_rr`` and
-``Gamma_bar = Gamma / f`` do not depend on the normalisation except by a constant factor.
+shapes and parameters near the defaults to 1e-9; (2) ``sympy.integrate`` of the components
+(1-D base or a gradient field), also checked numerically.  If neither works (sigma_rp is not
+a gradient), the candidate is kept and the residual ``c = sigma_rp_c + d ln f_c/dr`` is
+returned: ``rho_dot = r_dot^T Sigma r_dot + (c . r_dot) rho`` is then exact.  Whether c
+vanishes can depend on the parameters (the compiled model checks it for its values).
+``rho = f p``, ``Sigma = f sigma_rr`` and ``Gamma_bar = Gamma / f`` do not depend on the
+normalisation except by a constant factor.
 """
 
 from __future__ import annotations
@@ -120,29 +124,44 @@ def _check_factor(model: ReducedModel, log_f: sp.Expr, sig_rp: sp.Matrix) -> boo
     return checked >= 6
 
 
-def _integrate_factor(model: ReducedModel, sig_rp: sp.Matrix) -> tuple[sp.Expr, str] | None:
-    """Return ``(f, method)`` with ``d ln f/dr = -sigma_rp``, or None if not found."""
+def _integrate_factor(model: ReducedModel,
+                      sig_rp: sp.Matrix) -> tuple[sp.Expr, sp.Matrix, str, bool]:
+    """
+    Return ``(f_c, grad ln f_c, method, exact)`` for the regular momentum row.
+
+    ``exact`` is True when ``d ln f_c/dr = -sigma_rp_c`` holds at random shapes and at
+    parameters near the defaults (parameters whose default is 0 stay 0).  Otherwise the
+    unit-row candidate is returned with ``exact = False``: rho = f_c p is still a valid
+    variable, and its equation keeps the residual ``(sigma_rp_c + grad ln f_c) . r_dot rho``.
+    """
     q = tidy((model.Omega_regular * model.I * model.Omega_regular.T)[0, 0])
     # Positive parameters let sqrt pull out squared lengths and masses.
     pos = {p.symbol: sp.Symbol(p.name, positive=True)
            for p in model.description.parameters if p.positive}
     back = {v: k for k, v in pos.items()}
     candidate = (1 / sp.sqrt(q.subs(pos))).subs(back)
+    cand_grad = sp.Matrix([-sp.diff(q, ri) / (2 * q) for ri in model.base])
     if _check_factor(model, sp.log(q) * sp.Rational(-1, 2), sig_rp):
-        return candidate, 'unit momentum row: f_c = (Omega I Omega^T)^(-1/2)'
+        return (candidate, cand_grad, 'unit momentum row: f_c = (Omega I Omega^T)^(-1/2)',
+                True)
     total = sp.Integer(0)
     remaining = [-sp.cancel(s) for s in sig_rp]
+    ok = True
     for j, rj in enumerate(model.base):
         comp = sp.cancel(remaining[j] - sp.diff(total, rj))
-        if comp.has(*model.base[:j]) or comp.count_ops() > 300:
-            return None
+        if comp.has(*model.base[:j]) or sp.count_ops(comp) > 300:
+            ok = False
+            break
         part = sp.integrate(comp, rj)
         if part.has(sp.Integral):
-            return None
+            ok = False
+            break
         total = total + part
-    if not _check_factor(model, total, sig_rp):
-        return None
-    return sp.exp(total), 'sympy.integrate of -sigma_rp'
+    if ok and _check_factor(model, total, sig_rp):
+        return (sp.exp(total), sp.Matrix([sp.diff(total, ri) for ri in model.base]),
+                'sympy.integrate of -sigma_rp', True)
+    return (candidate, cand_grad, 'unit momentum row, not an integrating factor (sigma_rp is '
+            'not a gradient): residual term kept', False)
 
 
 def scaled_momentum(model: ReducedModel, sig_rr_c: sp.Matrix, sig_rp_c: sp.Matrix,
@@ -168,14 +187,13 @@ def scaled_momentum(model: ReducedModel, sig_rr_c: sp.Matrix, sig_rp_c: sp.Matri
     sigma_rr = (k * sig_rr_c)
     sigma_rp = sig_rp_c + log_k_grad
     notes = list(model.notes)
-    found = _integrate_factor(model, sig_rp_c)
-    if found is None:
-        notes.append('no closed-form integrating factor found; rho, Sigma, Gamma_bar absent.')
-        return replace(model, sigma_rr=sigma_rr, sigma_rp=sigma_rp, sigma_pp=sp.Integer(0),
-                       notes=tuple(notes))
-    f_c, method = found
+    f_c, grad_log_f, method, exact = _integrate_factor(model, sig_rp_c)
+    if not exact:
+        notes.append('rho_dot = r_dot^T Sigma r_dot + (c . r_dot) rho with the residual c = '
+                     'sigma_rp + d ln f/dr (eq. 5.8 needs c = 0).')
     Sigma = (f_c * sig_rr_c)
     Gamma_bar = model.Gamma_num / (model.A_den * f_c)
+    residual = sig_rp_c + grad_log_f
     return replace(model, sigma_rr=sigma_rr, sigma_rp=sigma_rp, sigma_pp=sp.Integer(0),
-                   f=f_c / k, f_method=method, Sigma=Sigma, Gamma_bar=Gamma_bar[:, 0],
-                   notes=tuple(notes))
+                   f=f_c / k, f_method=method, f_exact=exact, Sigma=Sigma,
+                   Gamma_bar=Gamma_bar[:, 0], momentum_residual=residual, notes=tuple(notes))

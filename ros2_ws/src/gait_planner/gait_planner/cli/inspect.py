@@ -119,8 +119,8 @@ def _print_table(rec: dict[str, Any]) -> None:
     print(f'system       {rec["system"]} ({rec["type"]}, fiber {rec["fiber"]} '
           f'{tuple(rec["fiber_coordinates"])})')
     params = ', '.join(f'{k}={v:g}' for k, v in rec['parameters'].items())
-    at = ', '.join(f'{n}={v:g}' for n, v in zip(rec['base_coordinates'], rec['at'],
-                                                 strict=True))
+    pairs = zip(rec['base_coordinates'], rec['at'], strict=True)
+    at = ', '.join(f'{n}={v:g}' for n, v in pairs)
     print(f'parameters   {params}')
     print(f'at           {at}')
     print(f'singular     {"yes" if rec["singular"] else "no"}')

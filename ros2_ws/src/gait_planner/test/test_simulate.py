@@ -167,7 +167,7 @@ def test_predict_motion_matches_simulate_and_constant_momentum(
 
 def test_rho_follows_the_full_dynamics_momentum_with_a_massive_middle_link(
         model_of: Callable[..., Any]) -> None:
-    """rho = f p with p = Omega (I xi + IA r_dot) from the full route (erratum 22 robot)."""
+    """Check rho = f p, p = Omega (I xi + IA r_dot) on the full route (erratum 22 robot)."""
     from gait_planner.momentum_path import residual_coefficient
 
     model = model_of('vi_snakeboard', {'m_c': 0.5, 'j_c': 0.05})

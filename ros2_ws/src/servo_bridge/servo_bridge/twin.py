@@ -10,9 +10,11 @@ Pure Python (no ROS). Joint commands (position and velocity, stamped) drive simu
   (``lag = 0``: the joint is the command), clamped to the joint's velocity and position limits;
 - the body follows the reduced equations of the mechanics core (eqs. 5.7-5.9) for the
   simulated shape r(t): ``xi = -A(r) r_dot + Gamma_bar(r) rho`` and
-  ``rho_dot = r_dot^T Sigma(r) r_dot``, integrated on the group (``g <- g exp(h xi)``) with the
-  midpoint rule on ``substep``-second steps. A system with momentum keeps coasting with
-  ``xi = Gamma_bar(r) rho`` after the joints stop, as the physical robot would without friction.
+  ``rho_dot = r_dot^T Sigma(r) r_dot`` (plus the residual ``(c . r_dot) rho`` where f is no
+  integrating factor for the parameters, ``CompiledModel.momentum_residual``), integrated on
+  the group (``g <- g exp(h xi)``) with the midpoint rule on ``substep``-second steps. A
+  system with momentum keeps coasting with ``xi = Gamma_bar(r) rho`` after the joints stop,
+  as the physical robot would without friction.
 
 The model is any object with the CompiledModel contract: ``group``, ``l``, ``k``,
 ``has_momentum``, ``A(r)``, ``Gamma_bar(r)``, ``Sigma(r)`` (vectorised over trailing axes).
@@ -241,8 +243,23 @@ class DigitalTwin:
             if S.ndim == 3:
                 S = S[:, :, :, None]
             rate = np.einsum('pijn,in,jn->pn', S, rdot, rdot)
-            rho_edges = self._rho[:, None] + np.concatenate(
-                [np.zeros((self._p, 1)), np.cumsum(rate * h, axis=1)], axis=1)
+            if getattr(model, 'integrating_factor_exact', True) is not False:
+                rho_edges = self._rho[:, None] + np.concatenate(
+                    [np.zeros((self._p, 1)), np.cumsum(rate * h, axis=1)], axis=1)
+            else:
+                # f is no integrating factor for these parameters (e.g. the Ch. 8 robot's
+                # massive middle link): rho_dot = r_dot^T Sigma r_dot + (c . r_dot) rho.
+                # Linear in rho, so each step is the implicit midpoint rule solved exactly.
+                c = np.asarray(model.momentum_residual(r), float)
+                if c.ndim == 2:
+                    c = c[:, :, None]
+                b = np.einsum('pjn,jn->pn', c, rdot)
+                rho_edges = np.empty((self._p, rate.shape[1] + 1))
+                rho_edges[:, 0] = self._rho
+                for k in range(rate.shape[1]):
+                    half = 0.5 * h * b[:, k]
+                    rho_edges[:, k + 1] = ((1 + half) * rho_edges[:, k] + h * rate[:, k]) \
+                        / (1 - half)
             rho_mid = 0.5 * (rho_edges[:, :-1] + rho_edges[:, 1:])
             Gb = np.asarray(model.Gamma_bar(r), float)
             if Gb.ndim == 2:

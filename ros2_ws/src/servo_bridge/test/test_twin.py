@@ -132,3 +132,30 @@ def test_lagged_joint_tracks_a_ramp_with_the_first_order_error():
         state = twin.command(float(t), [v * t, 0.0], [v, 0.0])
     assert state.joint_positions[0] == pytest.approx(v * (1.0 - lag), abs=2e-3)
     assert state.joint_velocities[0] == pytest.approx(v, abs=2e-2)
+
+
+def test_twin_matches_the_full_dynamics_on_the_ch8_robot():
+    """
+    The Ch. 8 VI snakeboard (massive middle link) has no exact integrating factor.
+
+    The twin must carry the momentum residual term; its pose after one cycle of KD phi3 is
+    compared with the full Lagrange-d'Alembert simulation of the core (an independent route).
+    """
+    from gait_planner.gaits import library_gaits
+    from gait_planner.model import load_model
+    from gait_planner.simulate import simulate
+
+    spec = next(s for s in library_gaits('vi_snakeboard') if s.name == 'ch8_KD_phi3')
+    model = load_model('vi_snakeboard', parameter_set='ch8_robot')
+    assert model.integrating_factor_exact is False
+    gait = spec.gait
+    period = float(gait.period)
+    full = simulate(model, gait, cycles=1, method='full')
+    twin = DigitalTwin(model, JointMap.identity(['a', 'b']), substep=0.0005,
+                       initial_joints=list(gait.r(0.0)))
+    for t in np.linspace(0.0, period, 2001):
+        twin.command(float(t), list(gait.r(float(t))), list(gait.r_dot(float(t))))
+    pose = twin.state().pose
+    scale = 1.0 + float(np.max(np.abs(full.net)))
+    # Without the residual term the error is about 1e-3 (0.6 % of theta over 3 cycles).
+    assert float(np.max(np.abs(pose - full.net))) < 1e-6 * scale

@@ -2,8 +2,9 @@
 Predicted versus measured: the analysis of a recorded gait experiment (no rclpy).
 
 From a bag of the suite's topics this computes, per gait cycle, the net fiber displacement
-the planner predicted (``GaitPrediction.net_displacement_per_cycle``, dissertation eqs
-6.1-6.5, from a ``/gait_planner/prediction`` topic or, failing that, the YAML of the bag's
+the planner predicted (``GaitPrediction.cycle_displacements``, each cycle of the executed
+trajectory with its accumulated momentum, or else ``net_displacement_per_cycle``, the first
+cycle from rest; dissertation eqs 6.1-6.5, from a ``/gait_planner/prediction`` topic or, failing that, the YAML of the bag's
 custom_data ``gait_suite/prediction``, see :func:`gait_executor.bag.update_custom_data`)
 and the one measured by odometry, ``g_k^{-1} g_{k+1}`` in SE(2) (the displacement
 from the cycle's start pose, expressed in the body frame at that pose: the thesis'
@@ -17,7 +18,8 @@ through the executor's ``progress`` (``tau = progress * T``, ``T`` the trajector
 the trajectory starts with an approach of ``T - cycles * period`` seconds (the planner's
 ``PlanGait`` trajectory: approach, then the cycles), so cycle ``k`` spans
 ``tau in [approach + k*period, approach + (k+1)*period]``. ``cycles`` and ``period`` come from
-the arguments, else from the YAML of the bag's custom_data ``gait_suite/gait_request``;
+the arguments, else from the YAML of the bag's custom_data ``gait_suite/gait_request``, else
+from the recorded GaitPrediction (which also gives the approach duration);
 without them the execution is analysed as one cycle (a warning says so), and without a
 period it is split into equal cycles with no approach. The net over the cycles compares the
 per-cycle prediction composed ``cycles`` times in the fiber group with the odometry from the
@@ -244,23 +246,44 @@ class _Prediction:
     fiber_coordinates: tuple[str, ...]
     net_displacement_per_cycle: tuple[float, ...]
     net_displacement: tuple[float, ...]
+    #: What was planned (0 / empty where the prediction does not say).
+    cycles: int = 0
+    period: float = 0.0
+    approach_duration: float = -1.0
+    #: Each cycle's predicted displacement g_k^-1 g_(k+1) (cycles x l), empty if unknown.
+    cycle_displacements: tuple[tuple[float, ...], ...] = ()
+
+
+def _cycle_rows(flat: Sequence[float], cycles: int, width: int) -> tuple[tuple[float, ...], ...]:
+    values = [float(v) for v in flat]
+    if cycles < 1 or width < 1 or len(values) != cycles * width:
+        return ()
+    return tuple(tuple(values[k * width:(k + 1) * width]) for k in range(cycles))
 
 
 def _prediction(series: Series) -> _Prediction | None:
     """Return the prediction: the prediction topic, else custom_data gait_suite/prediction."""
     msg = series.prediction
     if msg is not None:
-        return _Prediction(tuple(msg.fiber_coordinates),
-                           tuple(float(v) for v in msg.net_displacement_per_cycle),
-                           tuple(float(v) for v in msg.net_displacement))
+        coords = tuple(msg.fiber_coordinates)
+        cycles = int(getattr(msg, 'cycles', 0) or 0)
+        return _Prediction(coords, tuple(float(v) for v in msg.net_displacement_per_cycle),
+                           tuple(float(v) for v in msg.net_displacement), cycles,
+                           float(getattr(msg, 'period', 0.0) or 0.0),
+                           float(getattr(msg, 'approach_duration', -1.0)) if cycles else -1.0,
+                           _cycle_rows(getattr(msg, 'cycle_displacements', ()), cycles,
+                                       len(coords)))
     data = _context(series.custom_data, 'gait_suite/prediction')
     try:
         per_cycle = tuple(float(v) for v in data['net_displacement_per_cycle'])
         coords = tuple(str(c) for c in data.get('fiber_coordinates') or ('x', 'y', 'theta'))
         net = tuple(float(v) for v in data.get('net_displacement') or ())
+        cycles = int(data.get('cycles') or 0)
+        rows = _cycle_rows(data.get('cycle_displacements') or (), cycles, len(coords))
+        return _Prediction(coords, per_cycle, net, cycles, float(data.get('period') or 0.0),
+                           float(data.get('approach_duration', -1.0)), rows)
     except (KeyError, TypeError, ValueError):
         return None
-    return _Prediction(coords, per_cycle, net)
 
 
 def _relative_error(pred: np.ndarray, meas: np.ndarray, coords: Sequence[str]) -> float | None:
@@ -324,12 +347,23 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
     source = 'arguments'
     if cycles is None and int(request.get('cycles') or 0) >= 1:
         cycles, source = int(request['cycles']), 'gait_request'
+    if cycles is None and pred is not None and pred.cycles >= 1:
+        cycles, source = pred.cycles, 'prediction'
     if cycles is None:
         cycles, source = 1, 'default'
         warnings.append('number of cycles unknown (give cycles, or store gait_suite/'
                         'gait_request in the bag): analysed as one cycle')
     if period is None and float(request.get('period') or 0.0) > 0:
         period = float(request['period'])
+    if period is None and pred is not None and pred.period > 0:
+        period = pred.period
+    if approach is None and pred is not None and pred.cycles == cycles \
+            and pred.approach_duration >= 0:
+        approach = pred.approach_duration
+    # Each cycle's own prediction where the planner gave it (a system with momentum does
+    # not repeat its first cycle), else the first cycle's from rest for every cycle.
+    planned = pred.cycle_displacements if pred is not None and len(
+        pred.cycle_displacements) == cycles else ()
     total = series.trajectory_duration
     if approach is None:
         approach = max(0.0, total - cycles * period) if total and period else 0.0
@@ -361,15 +395,16 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
                 warnings.append(f'cycle {k + 1} not completed in the recording')
                 break
             meas = _measured(series, t0, t1, coords)
+            expected = planned[k] if planned else per_cycle
             cycle_results.append(CycleResult(
-                k + 1, t0, t1, per_cycle, _tuple(meas), _diff(meas, per_cycle)))
+                k + 1, t0, t1, expected, _tuple(meas), _diff(meas, expected)))
     if not len(series.odom_t):
         warnings.append('no odometry (/odom) in the bag: measured displacement unavailable')
     predicted_net = None
     if per_cycle and len(per_cycle) == len(coords):
         net = np.zeros(len(coords))
-        for _ in range(cycles):
-            net = se2_compose_coords(net, per_cycle, coords)
+        for k in range(cycles):
+            net = se2_compose_coords(net, planned[k] if planned else per_cycle, coords)
         predicted_net = _tuple(net)
     measured_net = None
     if cycle_results and cycle_results[-1].index == cycles:

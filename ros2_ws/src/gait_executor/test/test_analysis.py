@@ -39,23 +39,25 @@ def partial(d: tuple[float, float, float], s: float) -> tuple[float, float, floa
     return (d[0] * s + 0.05 * math.sin(2 * math.pi * s), d[1] * s, d[2] * s)
 
 
-def pose_at(t: float) -> tuple[float, float, float]:
-    """Body pose at bag time ``t``: rest, approach, cycles, rest."""
+def pose_at(t: float, ds: tuple[tuple[float, float, float], ...] = (D,) * CYCLES
+            ) -> tuple[float, float, float]:
+    """Body pose at bag time ``t``: rest, approach, cycles (cycle k moves ``ds[k]``), rest."""
     tau = min(max(t - T_EXEC0, 0.0), LEAD + CYCLES * PERIOD)
     if tau <= LEAD:
         return compose(START, partial(APPROACH, tau / LEAD))
     g = compose(START, APPROACH)
     k, rest = divmod(tau - LEAD, PERIOD)
-    for _ in range(int(min(k, CYCLES))):
-        g = compose(g, D)
-    return compose(g, partial(D, rest / PERIOD)) if k < CYCLES else g
+    for i in range(int(min(k, CYCLES))):
+        g = compose(g, ds[i])
+    return compose(g, partial(ds[int(k)], rest / PERIOD)) if k < CYCLES else g
 
 
 def command(t: float) -> dict[str, float]:
     return {'j1': math.sin(t), 'j2': math.cos(2 * t)}
 
 
-def synth_bag(path: Path, *, request: bool = True, prediction_topic: bool = True) -> None:
+def synth_bag(path: Path, *, request: bool = True, prediction_topic: bool = True,
+              ds: tuple[tuple[float, float, float], ...] | None = None) -> None:
     """Write a bag of the suite topics for a 3-cycle experiment with known motion."""
     total = LEAD + CYCLES * PERIOD
     custom = {'gait_suite/gait_request': f'cycles: {CYCLES}\nperiod: {PERIOD}\n'} \
@@ -76,13 +78,17 @@ def synth_bag(path: Path, *, request: bool = True, prediction_topic: bool = True
         events.append((0.01, '/gait_planner/joint_trajectory', default_message(
             'trajectory_msgs/msg/JointTrajectory', joint_names=['j1', 'j2'], points=[point])))
         net = (0.0, 0.0, 0.0)
-        for _ in range(CYCLES):
-            net = compose(net, D)
+        for k in range(CYCLES):
+            net = compose(net, ds[k] if ds else D)
         whole = compose(APPROACH, net)  # the planner's net: from the start, approach included
         if prediction_topic:
+            extra = {} if ds is None else {
+                'cycles': CYCLES, 'period': PERIOD, 'approach_duration': LEAD,
+                'cycle_displacements': np.array(ds, dtype=float).ravel()}
             events.append((0.02, '/gait_planner/prediction', default_message(
                 'gait_interfaces/msg/GaitPrediction', fiber_coordinates=['x', 'y', 'theta'],
-                net_displacement_per_cycle=np.array(D), net_displacement=np.array(whole))))
+                net_displacement_per_cycle=np.array(ds[0] if ds else D),
+                net_displacement=np.array(whole), **extra)))
         for i in range(int(9.0 * 20)):  # executor state at 20 Hz
             t = i / 20
             tau = t - T_EXEC0
@@ -103,7 +109,7 @@ def synth_bag(path: Path, *, request: bool = True, prediction_topic: bool = True
             events.append((t, '/joint_states', default_message(
                 'sensor_msgs/msg/JointState', name=['j1', 'j2'],
                 position=np.array([q[n] + OFFSETS[n] for n in ('j1', 'j2')]))))
-            x, y, th = pose_at(t)
+            x, y, th = pose_at(t, ds) if ds else pose_at(t)
             odom = default_message('nav_msgs/msg/Odometry')
             odom.pose.pose.position.x, odom.pose.pose.position.y = x, y
             odom.pose.pose.orientation.z = math.sin(th / 2)
@@ -206,3 +212,22 @@ def test_summary_and_figures(bag_dir: Path, tmp_path: Path) -> None:
             or b'<?xml' in head
     summary = json.loads((out / 'summary.json').read_text())
     assert [c['measured'] for c in summary['cycles']] == [pytest.approx(list(D), abs=TOL)] * 3
+
+
+def test_each_cycle_has_its_own_prediction_when_the_planner_gives_it(tmp_path: Path) -> None:
+    """A system with momentum does not repeat its first cycle: compare cycle by cycle."""
+    ds = ((0.1, 0.0, 0.2), (0.25, 0.05, 0.35), (0.4, 0.1, 0.5))
+    path = tmp_path / 'momentum'
+    synth_bag(path, request=False, ds=ds)
+    result = analyze_bag(path)
+    assert result.cycle_source == 'prediction'
+    assert len(result.cycles) == CYCLES
+    for k, cycle in enumerate(result.cycles):
+        assert cycle.t_start == pytest.approx(T_EXEC0 + LEAD + k * PERIOD, abs=1e-6)
+        assert cycle.predicted == pytest.approx(ds[k])
+        assert cycle.measured == pytest.approx(ds[k], abs=TOL)
+    net = (0.0, 0.0, 0.0)
+    for d in ds:
+        net = compose(net, d)
+    assert result.predicted_net == pytest.approx(net)
+    assert result.measured_net == pytest.approx(net, abs=2 * TOL)

@@ -16,3 +16,14 @@ string gait_type
 # Smallest |singular value| of the model along the trajectory (the core's normalised measure
 # that vanishes on the singular set, CompiledModel.singular_value); inf if none.
 float64 min_singular_distance
+# What was planned: system, gait name, number of cycles, seconds per cycle, and the duration of
+# the approach segment that precedes the first cycle in the published trajectory.
+string system
+string gait
+uint32 cycles
+float64 period
+float64 approach_duration
+# Predicted displacement of each cycle of this trajectory, g_k^-1 g_(k+1) in the body frame at
+# the cycle's start (approach and accumulated momentum included), row-major:
+# cycles x len(fiber_coordinates). For a system with momentum the cycles differ.
+float64[] cycle_displacements

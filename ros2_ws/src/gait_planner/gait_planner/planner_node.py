@@ -16,6 +16,7 @@ import threading
 import time
 from typing import Any
 
+from gait_interfaces.msg import GaitPrediction
 from gait_interfaces.srv import ListGaits, PlanGait
 from gait_planner import planning
 from gait_planner.planner_node_msgs import (
@@ -52,6 +53,7 @@ class PlannerNode(Node):
         self.trajectory_pub = self.create_publisher(JointTrajectory, '~/joint_trajectory',
                                                     LATCHED_QOS)
         self.path_pub = self.create_publisher(Path, '~/predicted_path', LATCHED_QOS)
+        self.prediction_pub = self.create_publisher(GaitPrediction, '~/prediction', LATCHED_QOS)
         self.create_subscription(JointState, '/joint_states', self.joint_state_callback, 10,
                                  callback_group=self._reentrant_group)
         self.create_service(ListGaits, '~/list_gaits', self.list_gaits_callback,
@@ -176,6 +178,7 @@ class PlannerNode(Node):
         response.predicted_path = path_msg(plan, stamp)
         response.prediction = prediction_msg(plan)
         self.path_pub.publish(response.predicted_path)
+        self.prediction_pub.publish(response.prediction)
         return response
 
     def publish_plan(self, plan: planning.Plan) -> JointTrajectory:
@@ -183,6 +186,7 @@ class PlannerNode(Node):
         traj = trajectory_msg(plan)
         self.trajectory_pub.publish(traj)
         self.path_pub.publish(path_msg(plan, self.get_clock().now().to_msg()))
+        self.prediction_pub.publish(prediction_msg(plan))
         return traj
 
 

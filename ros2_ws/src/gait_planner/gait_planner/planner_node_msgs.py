@@ -10,6 +10,7 @@ from gait_interfaces.msg import GaitInfo, GaitPrediction
 from gait_planner import planning
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
+import numpy as np
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 __all__ = ['duration_msg', 'gait_info_msg', 'path_msg', 'pose_to_xy_yaw', 'prediction_msg',
@@ -108,4 +109,8 @@ def prediction_msg(plan: planning.Plan) -> GaitPrediction:
         net_displacement_per_cycle=[float(v) for v in plan.net_displacement_per_cycle],
         net_displacement=[float(v) for v in plan.net_displacement],
         i_geo=[float(v) for v in plan.i_geo], i_dyn=[float(v) for v in plan.i_dyn],
-        gait_type=plan.gait_type, min_singular_distance=float(plan.min_singular_distance))
+        gait_type=plan.gait_type, min_singular_distance=float(plan.min_singular_distance),
+        system=plan.system, gait=plan.gait, cycles=int(plan.cycles), period=float(plan.period),
+        approach_duration=float(plan.approach_duration),
+        cycle_displacements=[float(v) for v in np.asarray(plan.cycle_displacements).ravel()]
+        if plan.cycle_displacements is not None else [])

@@ -124,6 +124,8 @@ class Plan:
     gait_type: str
     min_singular_distance: float
     cycle_poses: Any = field(default=None)
+    #: Predicted displacement of each cycle, g_k^-1 g_(k+1) (cycles, l).
+    cycle_displacements: Any = field(default=None)
 
     @property
     def duration(self) -> float:
@@ -591,6 +593,11 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     if not np.all(np.isfinite(pred.g)):
         raise PlanError('prediction failed: the motion is not finite (singular shape).')
     cycle_idx = n_pa + np.arange(1, cycles + 1) * n_pg
+    bounds = np.asarray(pred.g)[n_pa + np.arange(0, cycles + 1) * n_pg]
+    group = model.group
+    cycle_disp = np.array([group.coords(np.linalg.solve(group.matrix(bounds[k]),
+                                                        group.matrix(bounds[k + 1])))
+                           for k in range(cycles)], dtype=float)
     msg = [f'{label} for {target.robot or target.system}: {cycles} cycle(s) of {period:g} s '
            f'after a {Ta:.3f} s approach ({app.limited_by}); {times.size - 1} knots']
     if label.startswith('direction goal'):
@@ -607,4 +614,4 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
         net_displacement=tuple(float(x) for x in pred.g[-1]),
         i_geo=tuple(float(x) for x in sim.I_geo), i_dyn=tuple(float(x) for x in sim.I_dyn),
         gait_type=str(sim.gait_type), min_singular_distance=dist,
-        cycle_poses=np.asarray(pred.g)[cycle_idx])
+        cycle_poses=np.asarray(pred.g)[cycle_idx], cycle_displacements=cycle_disp)

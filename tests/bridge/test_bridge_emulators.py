@@ -67,3 +67,4 @@ def test_commands_reach_the_emulator_and_read_back(protocol, tmp_path, ros_proce
         assert float(diag['readback_rate_hz']) > 0
         assert emu.frames > 50
         assert bridge.alive()
+        assert emu.internal_errors == []

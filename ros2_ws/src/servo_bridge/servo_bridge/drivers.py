@@ -34,6 +34,10 @@ __all__ = [
 #: 80 ms = 312.5 us/s^2 (User's Guide, "Channel Settings").
 US_PER_S_PER_SPEED_UNIT = 25.0
 US_PER_S2_PER_ACCEL_UNIT = 312.5
+#: The Maestro's own speed and acceleration limits are set this much above the joint limits:
+#: the bridge's limiter enforces the joint limits; the controller's are a safety net that
+#: must not add lag when commands arrive with jitter.
+CONTROLLER_LIMIT_MARGIN = 1.5
 
 
 def maestro_speed_units(ch: ServoChannel, rad_per_s: float) -> int:
@@ -90,10 +94,10 @@ class MaestroDriver:
         transport.request(self._encode(maestro.GetErrors()), maestro.decode_errors)
         frame = b''
         for ch, lim in zip(self.channels, self.limits, strict=True):
-            frame += self._encode(maestro.SetSpeed(ch.channel,
-                                                   maestro_speed_units(ch, lim.velocity)))
-            frame += self._encode(maestro.SetAcceleration(
-                ch.channel, maestro_acceleration_units(ch, lim.acceleration)))
+            speed = maestro_speed_units(ch, CONTROLLER_LIMIT_MARGIN * lim.velocity)
+            accel = maestro_acceleration_units(ch, CONTROLLER_LIMIT_MARGIN * lim.acceleration)
+            frame += self._encode(maestro.SetSpeed(ch.channel, speed))
+            frame += self._encode(maestro.SetAcceleration(ch.channel, accel))
         transport.write(frame)
         return (f'Pololu Maestro (device {self.framing.device_number}, {self.framing.protocol}'
                 f'{", CRC-7" if self.framing.crc else ""})')

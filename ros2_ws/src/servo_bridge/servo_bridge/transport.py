@@ -212,7 +212,8 @@ class SerialTransport:
         Read bytes until ``decode`` returns a frame; return it.
 
         :raises TransportError: ``timeout`` when no complete frame arrives in time (the
-            partial bytes are dropped), ``lost`` when the port vanished.
+            partial bytes, and any arriving within one more timeout, are dropped), ``lost``
+            when the port vanished.
         :raises ProtocolError: When the bytes are corrupt (counted; the input is flushed).
         """
         port = self._require()
@@ -234,7 +235,10 @@ class SerialTransport:
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 self.stats.timeouts += 1
-                self._rx.clear()
+                # A late reply must not pass for the answer to the next request: wait one
+                # more reply timeout and drop whatever arrives (counted as stale bytes).
+                time.sleep(self.reply_timeout)
+                self.discard_input()
                 raise TransportError(f'no reply on {self.url} within '
                                      f'{self.reply_timeout:g} s', 'timeout')
             try:

@@ -8,7 +8,7 @@ import time
 import pytest
 import yaml
 
-from servo_bridge.drivers import make_driver, maestro_speed_units
+from servo_bridge.drivers import make_driver
 from servo_bridge.emulators import Faults, MaestroEmulator, RoboclawEmulator, Ssc32Emulator
 from servo_bridge.hardware_config import parse_hardware
 from servo_bridge.mapping import JointLimit, MotionLimiter
@@ -56,10 +56,10 @@ def test_maestro_tracks_and_sets_speed_limits():
         assert _wait(lambda: abs(emu.positions_us()[0] - (1500 + 636.62 * 0.3)) < 1.0)
         # The read-back is the emulator's position mapped back through the calibration.
         assert _wait(lambda: abs(link.status().measured.positions[1] + 0.2) < 0.002)
-        # Set Speed from the joint limit: 6 rad/s * 636.62 us/rad / 25 us/s per unit.
-        assert emu.servos[0].speed == math.ceil(6.0 * 636.62 / 25.0)
-        assert emu.servos[0].speed == maestro_speed_units(
-            link.driver.channels[0], 6.0)
+        # Set Speed from the joint limit (with the margin): 1.5 * 6 rad/s * 636.62 us/rad
+        # / 25 us/s per unit; Set Acceleration: 1.5 * 60 rad/s^2 * 636.62 / 312.5.
+        assert emu.servos[0].speed == math.ceil(1.5 * 6.0 * 636.62 / 25.0)
+        assert emu.servos[0].acceleration == math.ceil(1.5 * 60.0 * 636.62 / 312.5)
 
 
 def test_watchdog_holds_servos():

@@ -129,6 +129,7 @@ class PtyEmulator:
         self.bytes_out = 0
         self.protocol_errors = 0
         self.crc_errors = 0
+        self.internal_errors: list[str] = []
 
     # --- pty ------------------------------------------------------------------------------
     @property
@@ -250,15 +251,24 @@ class PtyEmulator:
         and written to the pty when its last byte would have been sent.
         """
         while not self._stop.is_set():
-            self._advance()
-            now = time.monotonic()
-            self._flush_tx(now)
-            next_rx = self._process(now)
-            master = self._master
-            if master < 0:
+            try:
+                with self.lock:  # vanish()/restore() from other threads wait for this step
+                    self._advance()
+                    now = time.monotonic()
+                    self._flush_tx(now)
+                    next_rx = self._process(now)
+                    master = self._master
+            except Exception as exc:  # a device model bug must not kill the device
+                self.internal_errors.append(repr(exc))
+                del self.internal_errors[:-20]
                 self._rx.clear()
                 self._rx_times.clear()
-                self._tx.clear()
+                continue
+            if master < 0:
+                with self.lock:
+                    self._rx.clear()
+                    self._rx_times.clear()
+                    self._tx.clear()
                 time.sleep(0.005)
                 continue
             events = [t for t in (next_rx, self._tx[0][0] if self._tx else None)

@@ -6,8 +6,8 @@ the planner predicted (``GaitPrediction.cycle_displacements``, each cycle of the
 trajectory with its accumulated momentum, or else ``net_displacement_per_cycle``, the first
 cycle from rest; dissertation eqs 6.1-6.5, from a ``/gait_planner/prediction`` topic or,
 failing that, the YAML of the bag's custom_data ``gait_suite/prediction``, see
-:func:`gait_executor.bag.update_custom_data`) and the one measured by odometry, ``g_k^{-1} g_{k+1}`` in SE(2) (the displacement
-from the cycle's start pose, expressed in the body frame at that pose: the thesis'
+:func:`gait_executor.bag.update_custom_data`) and the one measured by odometry,
+``g_k^{-1} g_{k+1}`` in SE(2) (the displacement from the cycle's start pose, expressed in the body frame at that pose: the thesis'
 "starting at the identity", Section 6.1); per joint, the tracking error between commanded
 (``/joint_commands``) and measured (``/joint_states``) positions; and the executor's timing
 statistics. Figures are drawn by :mod:`gait_executor.analysis_figures` (matplotlib imported

@@ -1,17 +1,17 @@
 """
 Predicted versus measured: the analysis of a recorded gait experiment (no rclpy).
 
-From a bag of the suite's topics this computes, per gait cycle, the net fiber displacement
-the planner predicted (``GaitPrediction.cycle_displacements``, each cycle of the executed
+From a bag of the suite's topics this computes, per gait cycle, the net fiber displacement the
+planner predicted (``GaitPrediction.cycle_displacements``, each cycle of the executed
 trajectory with its accumulated momentum, or else ``net_displacement_per_cycle``, the first
 cycle from rest; dissertation eqs 6.1-6.5, from a ``/gait_planner/prediction`` topic or,
 failing that, the YAML of the bag's custom_data ``gait_suite/prediction``, see
-:func:`gait_executor.bag.update_custom_data`) and the one measured by odometry,
-``g_k^{-1} g_{k+1}`` in SE(2) (the displacement from the cycle's start pose, expressed in the body frame at that pose: the thesis'
-"starting at the identity", Section 6.1); per joint, the tracking error between commanded
-(``/joint_commands``) and measured (``/joint_states``) positions; and the executor's timing
-statistics. Figures are drawn by :mod:`gait_executor.analysis_figures` (matplotlib imported
-only there, lazily).
+:func:`gait_executor.bag.update_custom_data`) and the one measured by odometry, ``g_k^{-1}
+g_{k+1}`` in SE(2) (the displacement from the cycle's start pose, expressed in the body frame
+at that pose: the thesis' "starting at the identity", Section 6.1); per joint, the tracking
+error between commanded (``/joint_commands``) and measured (``/joint_states``) positions; and
+the executor's timing statistics. Figures are drawn by :mod:`gait_executor.analysis_figures`
+(matplotlib imported only there, lazily).
 
 Cycle boundaries, in execution time: the execution maps trajectory time ``tau`` to bag time
 through the executor's ``progress`` (``tau = progress * T``, ``T`` the trajectory duration);

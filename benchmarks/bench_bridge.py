@@ -144,9 +144,17 @@ def _emulator_process(device: str, baud: int, tmp: str) -> Iterator[str]:
 
 # --- 2. latency ----------------------------------------------------------------------------
 def _frame_times(emu: MaestroEmulator) -> dict[int, float]:
+    """
+    Return when each joint1 target first reached the emulator.
+
+    Later frames repeating a target (the watchdog's hold) do not count.
+    """
+    first: dict[int, float] = {}
     with emu.lock:
-        return {f.command.targets[0]: ts for ts, f in emu.log
-                if isinstance(f.command, mp.SetMultipleTargets)}
+        for ts, f in emu.log:
+            if isinstance(f.command, mp.SetMultipleTargets):
+                first.setdefault(f.command.targets[0], ts)
+    return first
 
 
 def latency_in_process(count: int) -> list[float]:

@@ -13,8 +13,10 @@ error between commanded (``/joint_commands``) and measured (``/joint_states``) p
 the executor's timing statistics. Figures are drawn by :mod:`gait_executor.analysis_figures`
 (matplotlib imported only there, lazily).
 
-Cycle boundaries, in execution time: the execution maps trajectory time ``tau`` to bag time
-through the executor's ``progress`` (``tau = progress * T``, ``T`` the trajectory duration);
+Cycle boundaries, in execution time: a stamped trajectory starts at its header stamp, so
+trajectory time ``tau`` is bag time minus the stamp; otherwise the execution maps ``tau`` to
+bag time through the executor's ``progress`` (``tau = progress * T``, ``T`` the trajectory
+duration);
 the trajectory starts with an approach of ``T - cycles * period`` seconds (the planner's
 ``PlanGait`` trajectory: approach, then the cycles), so cycle ``k`` spans
 ``tau in [approach + k*period, approach + (k+1)*period]``. ``cycles`` and ``period`` come from
@@ -91,6 +93,8 @@ class Series:
     path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     prediction: Any = None
     trajectory_duration: float | None = None
+    #: Bag time (s) at which the recorded trajectory starts (its header stamp), if stamped.
+    trajectory_start: float | None = None
     exec_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     exec_progress: np.ndarray = field(default_factory=lambda: np.zeros(0))
     exec_mode: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
@@ -133,7 +137,9 @@ def load_series(path: Path | str) -> Series:
                     qs.append(float(q))
             elif message.topic == T_ODOM:
                 pose = msg.pose.pose
-                odom_t.append(t)
+                # The odometry's own stamp is when the pose held (bag time is when it arrived).
+                stamp = msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
+                odom_t.append((stamp - out.start_ns) * 1e-9 if stamp else t)
                 odom.append((pose.position.x, pose.position.y, _yaw(pose.orientation)))
             elif message.topic == T_PREDICTION:
                 out.prediction = msg
@@ -147,6 +153,8 @@ def load_series(path: Path | str) -> Series:
                 if len(msg.points):
                     last = msg.points[-1].time_from_start
                     out.trajectory_duration = last.sec + last.nanosec * 1e-9
+                    stamp = msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
+                    out.trajectory_start = (stamp - out.start_ns) * 1e-9 if stamp else None
             elif message.topic == T_EXECUTOR:
                 exec_rows.append((t, float(msg.progress), int(msg.mode)))
                 out.executor_last = msg
@@ -370,7 +378,12 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
     cycle_results: list[CycleResult] = []
     execution: tuple[float, float] | None = None
     window = _window(series)
-    if window is not None and window[1][0] > 0 and total:
+    if series.trajectory_start is not None and total:
+        # The executor starts a stamped trajectory at its stamp (joint_trajectory_controller
+        # semantics): execution time is exactly bag time minus the stamp.
+        start = series.trajectory_start
+        window = (np.array([start, start + total]), np.array([0.0, 1.0]))
+    elif window is not None and window[1][0] > 0 and total:
         # The first state sample came after the start: extrapolate to progress 0.
         wt, wp = window
         window = (np.concatenate([[wt[0] - wp[0] * total], wt]), np.concatenate([[0.0], wp]))

@@ -76,7 +76,7 @@ class ExecutorNode(Node):
         self._state_every = max(1, round(rate / state_rate))
         group = MutuallyExclusiveCallbackGroup()
         self.command_pub = self.create_publisher(
-            JointState, str(self.get_parameter('command_topic').value), 10)
+            JointState, str(self.get_parameter('command_topic').value), 100)
         self.state_pub = self.create_publisher(ExecutorState, '~/state', 10)
         self.create_subscription(JointTrajectory,
                                  str(self.get_parameter('trajectory_topic').value),

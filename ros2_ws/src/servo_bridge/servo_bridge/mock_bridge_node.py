@@ -28,6 +28,10 @@ __all__ = ['IDLE_AFTER', 'MockBridgeNode', 'fiber_quaternion', 'main']
 
 #: Seconds without commands after which the twin advances on its own (coasting, holding).
 IDLE_AFTER = 0.5
+#: Queue depth of the command subscription and the state publishers: a twin that stalls for
+#: a moment (a loaded machine) still takes every command and publishes every state, so the
+#: recorded odometry has no gaps (the body motion itself is integrated on command stamps).
+_DEPTH = 200
 
 
 def fiber_quaternion(group: str, pose: Any) -> tuple[float, float, float, float]:
@@ -95,9 +99,10 @@ class MockBridgeNode(Node):
         self._lock = threading.Lock()
         self._last_command_wall = -math.inf
         self._warned = False
-        self.joint_pub = self.create_publisher(JointState, '/joint_states', 10)
-        self.odom_pub = self.create_publisher(Odometry, '/odom', 10)
-        self.create_subscription(JointState, '/joint_commands', self.command_callback, 10)
+        self.joint_pub = self.create_publisher(JointState, '/joint_states', _DEPTH)
+        self.odom_pub = self.create_publisher(Odometry, '/odom', _DEPTH)
+        self.create_subscription(JointState, '/joint_commands', self.command_callback,
+                                 _DEPTH)
         period = 1.0 / float(self.get_parameter('idle_rate_hz').value)
         self._idle_period = period
         self.create_timer(period, self.idle_callback)

@@ -11,13 +11,15 @@ taking the parsed arguments and returning the process exit code.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import os
 import sys
 
 __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitctl --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ('run', 'up', 'list', 'plan', 'execute', 'control',
+COMMAND_MODULES: tuple[str, ...] = ('run', 'up', 'list', 'plan', 'execute', 'control', 'demo',
                                     'record', 'replay', 'bag', 'analyze', 'emulate')
 
 
@@ -41,6 +43,10 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # `gaitctl bag info DIR | head`: the reader left, not an error
+        with contextlib.suppress(OSError):
+            sys.stdout = open(os.devnull, 'w')  # noqa: SIM115 (no flush error at exit)
+        return 0
 
 
 if __name__ == '__main__':

@@ -41,7 +41,9 @@ def execute(args: argparse.Namespace) -> int:
     from rclpy.action import ActionClient
     from rclpy.executors import SingleThreadedExecutor
 
-    interactive = sys.stdout.isatty()
+    # With --json, stdout carries only the result; the progress goes to stderr.
+    stream = sys.stderr if args.json else sys.stdout
+    interactive = stream.isatty()
     try:
         with ros_node('gaitctl_execute') as node:
             client = ActionClient(node, ExecuteGait, f'{args.planner}/execute_gait')
@@ -59,9 +61,9 @@ def execute(args: argparse.Namespace) -> int:
                 if fb.measured_available:
                     line += f'  measured {_pose(fb.fiber_coordinates, fb.measured_pose)}'
                 if interactive:
-                    print('\r' + line, end='', flush=True)
+                    print('\r' + line, end='', flush=True, file=stream)
                 elif line.split(']')[0] != last_line[0].split(']')[0]:
-                    print(line, flush=True)
+                    print(line, flush=True, file=stream)
                 last_line[0] = line
 
             goal = fill_request(ExecuteGait.Goal(), args)
@@ -82,7 +84,7 @@ def execute(args: argparse.Namespace) -> int:
                 while not result_future.done() and time.monotonic() < deadline:
                     executor.spin_once(timeout_sec=0.1)
             if interactive and last_line[0]:
-                print()
+                print(file=stream)
             executor.remove_node(node)
             executor.shutdown()
             if not result_future.done():

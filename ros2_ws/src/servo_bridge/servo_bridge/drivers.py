@@ -52,11 +52,18 @@ def maestro_acceleration_units(ch: ServoChannel, rad_per_s2: float) -> int:
     return max(1, min(255, units))
 
 
-def _sequence(decoders: Sequence[Callable[[bytes], DecodeResult[Any]]]
+def _sequence(decoders: Sequence[Callable[[bytes], DecodeResult[Any]]], expected: int = 0
               ) -> Callable[[bytes], DecodeResult[tuple[Any, ...]]]:
-    """Return a decoder of consecutive replies, one per decoder, in order."""
+    """
+    Return a decoder of consecutive replies, one per decoder, in order.
+
+    :param expected: The total length when it is known: the decoder asks for all of it at
+        once (one read instead of one per reply).
+    """
 
     def decode(buf: bytes) -> DecodeResult[tuple[Any, ...]]:
+        if len(buf) < expected:
+            return NeedMore(expected - len(buf))
         frames = []
         used = 0
         for dec in decoders:
@@ -125,7 +132,8 @@ class MaestroDriver:
         """Return Get Position of every channel (one write) and the decoder of the replies."""
         request = b''.join(self._encode(maestro.GetPosition(ch.channel))
                            for ch in self.channels)
-        return request, _sequence([maestro.decode_position] * len(self.channels))
+        return request, _sequence([maestro.decode_position] * len(self.channels),
+                                  2 * len(self.channels))
 
     def to_readback(self, values: tuple[Any, ...]) -> Readback:
         """Map the decoded positions (quarter-us) to joint angles."""
@@ -299,7 +307,8 @@ class RoboclawDriver:
         reads = self._reads()
         request = b''.join(roboclaw.encode_request(roboclaw.Request(a, c)) for a, c in reads)
         decoders = [functools.partial(_reply, address=a, command=c) for a, c in reads]
-        return request, _sequence(decoders)
+        expected = sum(roboclaw.reply_length(c) or 0 for _, c in reads)
+        return request, _sequence(decoders, expected)
 
     def to_readback(self, replies: tuple[Any, ...]) -> Readback:
         """Map the decoded counts and speeds to joint angles and rates."""
@@ -328,8 +337,10 @@ class RoboclawDriver:
         """Write the moves and the read requests in one write; read acks and replies."""
         data, count = self.frame(positions)
         request, decode = self.readback_request()
+        expected = count + sum(roboclaw.reply_length(c) or 0 for _, c in self._reads())
         replies = transport.request(data + request,
-                                    _sequence([roboclaw.decode_ack] * count + [decode]))
+                                    _sequence([roboclaw.decode_ack] * count + [decode],
+                                              expected))
         return self.to_readback(replies[-1])
 
     def poll_errors(self, transport: SerialTransport) -> int:

@@ -222,3 +222,11 @@ def test_roboclaw_reply_round_trip(command, values):
     # The reply CRC covers the address and the command: another address fails.
     with pytest.raises(ProtocolError, match='CRC'):
         rp.decode_reply(data, 0x80, command)
+
+
+def test_roboclaw_reply_lengths():
+    # value(4) status(1) crc(2); two values(8) crc(2); a write's ack.
+    assert rp.reply_length(rp.CMD_READ_ENCODER_M1) == 7
+    assert rp.reply_length(rp.CMD_READ_ENCODERS) == 10
+    assert rp.reply_length(rp.CMD_MIXED_SPEED_ACCEL_DECCEL_POSITION) == 1
+    assert rp.reply_length(rp.CMD_READ_VERSION) is None

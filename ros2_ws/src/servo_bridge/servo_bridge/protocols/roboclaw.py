@@ -223,6 +223,16 @@ def decode_request(buf: bytes) -> DecodeResult[Request]:
     return Decoded(Request(address, command, tuple(int(a) for a in args)), total)
 
 
+def reply_length(command: int) -> int | None:
+    """Return the reply length of ``command``: 1 (ack) for writes, data + CRC for reads."""
+    layout = READ_LAYOUTS.get(command)
+    if layout is None:
+        return 1 if command in WRITE_LAYOUTS else None
+    if layout == 's':
+        return None
+    return struct.calcsize('>' + layout) + 2
+
+
 def decode_ack(buf: bytes) -> DecodeResult[None]:
     """Decode the controller's answer to a write: one byte 0xFF."""
     if not buf:

@@ -11,8 +11,9 @@ quadrature of r_dot^T Sigma r_dot (the fast path: 6-point Gauss-Legendre on ever
 sub-interval). When it is not (no exact integrating factor exists, e.g. the VI snakeboard with
 a massive middle link, where curl(sigma_rp) != 0) the residual term is kept and the linear ODE
 is solved by 6-stage Gauss collocation on every step (order 12 at the step ends, stage order 7
-inside), so the reduced route stays exact. c is formed from the model's ``sigma_rp`` and
-``integrating_factor`` evaluators (grad f by central differences, h = 1e-6).
+inside), so the reduced route stays exact. c is the model's exact
+:meth:`~gait_planner.model.CompiledModel.momentum_residual` (built from the regular momentum
+row, finite where only Omega's normalisation is singular).
 """
 
 from __future__ import annotations
@@ -24,73 +25,10 @@ from typing import Any
 import numpy as np
 
 
-__all__ = ['RESIDUAL_TOL', 'residual_coefficient', 'rho_on_steps']
+__all__ = ['RESIDUAL_TOL', 'rho_on_steps']
 
 #: c counts as zero (f is an integrating factor) when max|c| <= RESIDUAL_TOL along the path.
 RESIDUAL_TOL = 1e-7
-_FD = 1e-6
-
-
-def _raw(model: Any, name: str, r: np.ndarray) -> np.ndarray | None:
-    """Evaluate a model function without its singular-set masking (NaN where 0/0)."""
-    call = getattr(model, '_call', None)
-    if call is not None and getattr(model, '_has', lambda _n: False)(name):
-        with np.errstate(all='ignore'):
-            return np.asarray(call(name, r)[0], dtype=float)
-    fn = getattr(model, name, None)
-    if fn is None:
-        return None
-    out = fn(r)
-    return None if out is None else np.asarray(out, dtype=float)
-
-
-def _coefficient_at(model: Any, r: np.ndarray) -> np.ndarray | None:
-    srp = _raw(model, 'sigma_rp', r)
-    f0 = _raw(model, 'integrating_factor', r)
-    if srp is None or f0 is None:
-        return None
-    m, n = r.shape
-    srp = srp.reshape(-1, m, n)
-    f0 = f0.reshape(-1)
-    grad = np.empty((m, n))
-    with np.errstate(all='ignore'):
-        for i in range(m):
-            e = np.zeros((m, 1))
-            e[i] = _FD
-            fp = _raw(model, 'integrating_factor', r + e).reshape(-1)
-            fm = _raw(model, 'integrating_factor', r - e).reshape(-1)
-            grad[i] = (fp - fm) / (2 * _FD) / f0
-    return srp + grad[None]
-
-
-def residual_coefficient(model: Any, r: np.ndarray) -> np.ndarray | None:
-    """
-    Return c = sigma_rp + grad(f)/f at shapes r (m, N), shape (p, m, N), or None if unknown.
-
-    c is smooth, but both terms blow up where the normalisation of the momentum row does
-    (sin a1 = 0 for the snakeboard, a1 = a2 for the VI snakeboard): there it is evaluated
-    as the mean of its values at r +- 1e-4 along the first base direction.
-
-    :param model: a CompiledModel with momentum.
-    :param r: shapes, (m, N).
-    """
-    r = np.asarray(r, dtype=float)
-    with np.errstate(all='ignore'):
-        return _regularised(model, r)
-
-
-def _regularised(model: Any, r: np.ndarray) -> np.ndarray | None:
-    c = _coefficient_at(model, r)
-    if c is None:
-        return None
-    bad = ~np.all(np.isfinite(c) & (np.abs(c) < 1e6), axis=(0, 1))
-    if np.any(bad):
-        d = np.zeros((r.shape[0], 1))
-        d[0] = 1e-4
-        d[-1] = 0.7e-4
-        fix = 0.5 * (_coefficient_at(model, r[:, bad] + d) + _coefficient_at(model, r[:, bad] - d))
-        c[:, :, bad] = fix
-    return c
 
 
 @lru_cache(maxsize=4)
@@ -127,10 +65,12 @@ def rho_on_steps(model: Any, r_fn: Callable[[np.ndarray], np.ndarray],
     :returns: arrays of shape (p, N+1), (p, N, len(frac)), (N,).
     """
     a, h = edges[:-1], np.diff(edges)
+    if model.integrating_factor_exact is not False:
+        return _quadrature(model, r_fn, rd_fn, edges, frac, rho0)
     # Does the residual term matter along this path?  (sampled at the step midpoints)
     mid = a + 0.5 * h
     probe = mid[:: max(1, mid.size // 32)]
-    c_probe = residual_coefficient(model, r_fn(probe))
+    c_probe = model.momentum_residual(r_fn(probe), on_singular='nan')
     finite = None if c_probe is None else np.abs(c_probe[np.isfinite(c_probe)])
     if finite is None or finite.size == 0 or float(np.max(finite)) <= RESIDUAL_TOL:
         return _quadrature(model, r_fn, rd_fn, edges, frac, rho0)
@@ -170,7 +110,7 @@ def _collocated(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.n
     r, rd = r_fn(t), rd_fn(t)
     S = np.asarray(model.Sigma(r))
     src = np.einsum('pijn,in,jn->pn', S, rd, rd)            # r_dot^T Sigma r_dot
-    coef = residual_coefficient(model, r)
+    coef = model.momentum_residual(r)
     beta = np.einsum('pin,in->pn', coef, rd)                 # c . r_dot
     if not np.all(np.isfinite(beta)):
         from gait_planner.errors import GaitError

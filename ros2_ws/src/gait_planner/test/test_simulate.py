@@ -168,11 +168,9 @@ def test_predict_motion_matches_simulate_and_constant_momentum(
 def test_rho_follows_the_full_dynamics_momentum_with_a_massive_middle_link(
         model_of: Callable[..., Any]) -> None:
     """Check rho = f p, p = Omega (I xi + IA r_dot) on the full route (erratum 22 robot)."""
-    from gait_planner.momentum_path import residual_coefficient
-
     model = model_of('vi_snakeboard', {'m_c': 0.5, 'j_c': 0.05})
     gait = ExpressionGait(expressions=('3*pi/4*sin(t)', 'sin(t) + 0.2'))
-    coef = residual_coefficient(model, gait.r(np.linspace(0.1, 6.0, 9)))
+    coef = model.momentum_residual(gait.r(np.linspace(0.1, 6.0, 9)))
     assert np.max(np.abs(coef)) > 1e-3  # no exact integrating factor for these parameters
     red = simulate(model, gait)
     full = simulate(model, gait, method='full')

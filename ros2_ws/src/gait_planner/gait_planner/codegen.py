@@ -18,6 +18,7 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from gait_planner.reduction import ReducedModel
+from gait_planner.symbolic import as_expr
 
 __all__ = ['GENERATOR_VERSION', 'RATIONAL_POWERS', 'evaluator_exprs', 'generate_source']
 
@@ -104,7 +105,7 @@ def _function_source(name: str, exprs: list[sp.Expr], dims: tuple[int, ...],
     """
     printer = _Printer()
     rename = {s: sp.Symbol(n) for s, n in zip(args, arg_names, strict=True)}
-    exprs = [sp.sympify(e).xreplace(rename) for e in exprs]
+    exprs = [as_expr(e, f'evaluator {name} output').xreplace(rename) for e in exprs]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols('_x'), optimizations=None)
     shapes = ', '.join(f'numpy.shape({n})' for n in arg_names[:m])
     lines = [f'def {name}({", ".join(arg_names)}):',

@@ -41,6 +41,7 @@ import sympy as sp
 from gait_planner.cache import CODE_VERSION
 from gait_planner.errors import ModelError
 from gait_planner.parameters import resolve_parameters
+from gait_planner.symbolic import as_expr
 
 __all__ = [
     'CODE_VERSION',
@@ -70,22 +71,20 @@ def symbol(name: str) -> sp.Symbol:
 
 def _expr(value: Any, what: str) -> sp.Expr:
     """Convert a number or sympy object to a sympy expression (never parses strings)."""
-    if isinstance(value, str):
-        raise ModelError(f'{what} must be a number or sympy expression, got the string '
-                         f'{value!r}.')
-    try:
-        out = sp.sympify(value, strict=True)
-    except (sp.SympifyError, TypeError) as exc:
-        raise ModelError(f'{what} must be a number or sympy expression, got {value!r}.') \
-            from exc
-    return out
+    return as_expr(value, what)
 
 
 def _matrix(value: Any, what: str, shape: tuple[int, int]) -> sp.ImmutableMatrix:
     if isinstance(value, str):
         raise ModelError(f'{what} must be a sympy Matrix, got the string {value!r}.')
     try:
-        mat = sp.ImmutableMatrix(value)
+        if isinstance(value, sp.MatrixBase):
+            mat = sp.ImmutableMatrix(value)
+        else:  # entries one by one: the Matrix constructor would parse strings
+            mat = sp.ImmutableMatrix([[as_expr(v, f'{what} entry') for v in row]
+                                      for row in value])
+    except ModelError:
+        raise
     except (TypeError, ValueError, sp.SympifyError) as exc:
         raise ModelError(f'{what} must be a {shape[0]}x{shape[1]} matrix, got {value!r}.') \
             from exc

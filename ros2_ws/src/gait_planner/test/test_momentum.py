@@ -45,7 +45,7 @@ def _full_equations(desc):
         pos = sp.Matrix([x, y]) + rot * sp.Matrix(body.position)
         ang = th + body.orientation
         vel = sp.diff(pos.subs(to_f), t)
-        om = sp.diff(sp.sympify(ang).subs(to_f), t)
+        om = sp.diff(ang.subs(to_f), t)
         T += body.mass * (vel.T * vel)[0, 0] / 2 + body.inertia * om ** 2 / 2
     rows = []
     for wheel in desc.wheels:

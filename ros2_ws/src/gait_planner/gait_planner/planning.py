@@ -6,20 +6,25 @@ No ROS here (the node in :mod:`gait_planner.planner_node` is a thin adapter): a
 give a :class:`Plan` (joint trajectory knots with positions, velocities and accelerations,
 the approach from the current joints, and the core's prediction of the body motion), or a
 :class:`PlanError` whose message says what is wrong and how to fix it.
+
+This module validates the request's numbers and builds the trajectory; the records live in
+:mod:`gait_planner.planning_records`, target resolution and gait choice in
+:mod:`gait_planner.planning_select` (all re-exported here).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-import importlib
 import math
-import re
-import threading
 from typing import Any
 
 import numpy as np
 
 from gait_planner.planning_approach import approach, JointSpec, quintic, shortest_period
+from gait_planner.planning_records import (GaitListing, GaitSummary, Plan, PlanError,
+                                           PlannerOverrides, PlanRequest)
+from gait_planner.planning_select import (choose_direction, core_module, known_robots,
+                                          known_systems, list_gaits, resolve, select_gait,
+                                          simulate_cycle, target_model, warm_up)
 
 __all__ = [
     'MAX_AMPLITUDE_SCALE',
@@ -39,376 +44,12 @@ __all__ = [
     'warm_up',
 ]
 
-
-class PlanError(ValueError):
-    """A plan request is invalid or cannot be planned (the message says why)."""
-
-
-@dataclass(frozen=True)
-class PlanRequest:
-    """The fields of a gait_interfaces/PlanGait request (and of an ExecuteGait goal)."""
-
-    robot: str = ''
-    system: str = ''
-    gait: str = ''
-    expressions: tuple[str, ...] = ()
-    period: float = 0.0
-    cycles: int = 1
-    amplitude_scale: float = 0.0
-    direction_goal: str = ''
-
-
-@dataclass(frozen=True)
-class PlannerOverrides:
-    """Node parameters; zero values mean 'use the robot file's planner settings'."""
-
-    robot: str = ''
-    default_period: float = 0.0
-    knot_spacing: float = 0.0
-    max_cycles: int = 0
-
-
-@dataclass(frozen=True)
-class GaitSummary:
-    """One library gait as gait_interfaces/GaitInfo describes it."""
-
-    name: str
-    system: str
-    description: str = ''
-    source: str = ''
-    claim: str = ''
-    gait_type: str = ''
-    reconstruction: bool = False
-    expressions: tuple[str, ...] = ()
-
-
-@dataclass(frozen=True)
-class GaitListing:
-    """The answer of :func:`list_gaits`."""
-
-    gaits: tuple[GaitSummary, ...]
-    message: str = ''
-
-
-@dataclass(frozen=True)
-class Plan:
-    """
-    A planned joint trajectory and the core's prediction of the motion it causes.
-
-    Knot arrays have shape (N,) for ``times`` (seconds from the trajectory start) and (N, J)
-    for ``positions``, ``velocities`` and ``accelerations`` (joint units, joint order of
-    ``joint_names``). ``path_times`` (P,) and ``path_poses`` (P, l) are the predicted fiber
-    pose over the whole trajectory, approach included, starting at the identity.
-    """
-
-    robot: str
-    system: str
-    gait: str
-    message: str
-    joint_names: tuple[str, ...]
-    times: Any
-    positions: Any
-    velocities: Any
-    accelerations: Any
-    approach_duration: float
-    period: float
-    cycles: int
-    fiber_coordinates: tuple[str, ...]
-    group: str
-    path_times: Any
-    path_poses: Any
-    net_displacement_per_cycle: tuple[float, ...]
-    net_displacement: tuple[float, ...]
-    i_geo: tuple[float, ...]
-    i_dyn: tuple[float, ...]
-    gait_type: str
-    min_singular_distance: float
-    cycle_poses: Any = field(default=None)
-    #: Predicted displacement of each cycle, g_k^-1 g_(k+1) (cycles, l).
-    cycle_displacements: Any = field(default=None)
-
-    @property
-    def duration(self) -> float:
-        """Return the duration of the whole trajectory in seconds."""
-        return float(self.times[-1])
-
-
-_LOCK = threading.RLock()
-_MODELS: dict[Any, Any] = {}
-_SIMULATIONS: dict[Any, Any] = {}
-_SCALED: dict[Any, Any] = {}
-#: Settings of a bare system (no robot file): the schema's defaults.
-_BARE_PERIOD, _BARE_SPACING, _BARE_MAX_CYCLES = 4.0, 0.02, 50
 #: Bounds of a request: seconds per cycle, amplitude scale, knots of one trajectory.
 MAX_PERIOD = 600.0
 MAX_AMPLITUDE_SCALE = 10.0
 MAX_KNOTS = 200_000
 #: Largest spacing (s) of the prediction grid.
 _PREDICTION_SPACING = 0.06
-_DIRECTION = re.compile(r'^\s*([+-]?)\s*([A-Za-z_][A-Za-z0-9_]*)\s*$')
-
-
-def _core_module(name: str) -> Any:
-    """Import a mechanics-core module, or raise PlanError saying the core is not available."""
-    try:
-        return importlib.import_module(name)
-    except ImportError as exc:
-        raise PlanError(f'mechanics core not available: {exc}') from exc
-
-
-def known_systems() -> tuple[str, ...]:
-    """Return the mechanics-core system ids."""
-    return tuple(_core_module('gait_planner.catalog').SYSTEM_IDS)
-
-
-def known_robots() -> tuple[str, ...]:
-    """Return the robot configuration ids (empty when gait_bringup is not installed)."""
-    try:
-        from gait_bringup.robot_config import list_robots
-    except ImportError:
-        return ()
-    return tuple(list_robots())
-
-
-@dataclass(frozen=True)
-class _Target:
-    """What a request plans for: the system, its model inputs, joints and settings."""
-
-    robot: str
-    system: str
-    params: tuple[tuple[str, float], ...]
-    parameter_set: str | None
-    joints: JointSpec | None
-    default_period: float
-    knot_spacing: float
-    max_cycles: int
-
-
-def _resolve(robot: str, system: str, overrides: PlannerOverrides) -> _Target:
-    """Return the target of a request (robot file, bare system, or the node's robot)."""
-    if not robot and not system:
-        robot = overrides.robot
-    if not robot and not system:
-        raise PlanError('give a robot or a system; known robots: '
-                        f'{", ".join(known_robots())}; known systems: '
-                        f'{", ".join(known_systems())}.')
-    if robot:
-        try:
-            from gait_bringup.robot_config import load_robot, RobotConfigError
-        except ImportError as exc:  # pragma: no cover - gait_bringup is part of the suite
-            raise PlanError(f'robot configurations not available: {exc}') from exc
-        try:
-            config = load_robot(robot)
-        except RobotConfigError as exc:
-            raise PlanError(str(exc)) from exc
-        if system and system != config.system:
-            raise PlanError(f'system: robot {robot!r} is a {config.system!r}, not {system!r}; '
-                            'give one of robot and system.')
-        return _Target(
-            config.robot, config.system, tuple(sorted(config.parameters.items())),
-            config.parameter_set, JointSpec.from_robot(config),
-            overrides.default_period or config.planner.default_period,
-            overrides.knot_spacing or config.planner.knot_spacing,
-            overrides.max_cycles or config.planner.max_cycles)
-    if system not in known_systems():
-        raise PlanError(f'system: unknown system {system!r}; known systems: '
-                        f'{", ".join(known_systems())}.')
-    return _Target('', system, (), None, None, overrides.default_period or _BARE_PERIOD,
-                   overrides.knot_spacing or _BARE_SPACING,
-                   overrides.max_cycles or _BARE_MAX_CYCLES)
-
-
-def _model(target: _Target) -> Any:
-    key = (target.system, target.params, target.parameter_set)
-    with _LOCK:
-        model = _MODELS.get(key)
-        if model is None:
-            load_model = _core_module('gait_planner.model').load_model
-            errors = _core_module('gait_planner.errors')
-            try:
-                model = load_model(target.system, params=dict(target.params) or None,
-                                   parameter_set=target.parameter_set)
-            except errors.ModelError as exc:
-                raise PlanError(f'model of {target.system}: {exc}') from exc
-            _MODELS[key] = model
-        return model
-
-
-def _specs(system: str) -> tuple[Any, ...]:
-    gaits = _core_module('gait_planner.gaits')
-    errors = _core_module('gait_planner.errors')
-    try:
-        return tuple(gaits.library_gaits(system))
-    except errors.GaitError as exc:
-        raise PlanError(str(exc)) from exc
-
-
-def _simulate(model: Any, gait: Any, key: Any) -> Any:
-    """
-    Simulate one cycle from rest at the identity (cached).
-
-    The net motion per cycle does not depend on the period: the reduced equations are
-    invariant under time scaling when rho starts at 0.
-    """
-    full_key = (model.system_id, tuple(sorted(model.parameters.items())), key)
-    with _LOCK:
-        result = _SIMULATIONS.get(full_key)
-    if result is None:
-        simulate = _core_module('gait_planner.simulate').simulate
-        errors = _core_module('gait_planner.errors')
-        try:
-            result = simulate(model, gait, 1)
-        except errors.GaitError as exc:
-            raise PlanError(str(exc)) from exc
-        with _LOCK:
-            _SIMULATIONS[full_key] = result
-    return result
-
-
-def warm_up(robot: str) -> None:
-    """
-    Load a robot's configuration, compile its model and simulate its library gaits now.
-
-    :raises PlanError: When the robot or its model cannot be loaded.
-    """
-    target = _resolve(robot, '', PlannerOverrides())
-    model = _model(target)
-    for spec in _specs(target.system):
-        for reverse in (False, True):
-            gait = spec.gait.reversed() if reverse else spec.gait
-            try:
-                _simulate(model, gait, (spec.name, reverse, 1.0))
-            except PlanError:
-                continue
-
-
-def list_gaits(robot: str, system: str, *, default_robot: str = '') -> GaitListing:
-    """
-    Return the library gaits of a robot's or a system's model.
-
-    Both empty: no gaits (the ListGaits convention: systems and robots only).
-
-    :raises PlanError: On an unknown robot or system, or when the library is not available.
-    """
-    if not robot and not system:
-        return GaitListing((), 'give a robot or a system to list its gaits')
-    target = _resolve(robot, system, PlannerOverrides(robot=default_robot))
-    out = []
-    for spec in _specs(target.system):
-        exprs = tuple(getattr(spec.gait, 'expressions', ()) or ())
-        sign = {1: '+', -1: '-'}.get(spec.claim.sign, '')
-        out.append(GaitSummary(
-            name=spec.name, system=target.system, description=spec.description,
-            source=spec.source, claim=f'{sign}{spec.claim.direction}',
-            gait_type=spec.claim.gait_class, reconstruction=bool(spec.reconstruction),
-            expressions=exprs))
-    where = f'robot {target.robot}' if target.robot else f'system {target.system}'
-    return GaitListing(tuple(out), f'{len(out)} library gaits of {where} ({target.system})')
-
-
-def _parse_goal(goal: str, coordinates: tuple[str, ...]) -> tuple[int, int]:
-    match = _DIRECTION.match(goal)
-    valid = ', '.join(f'{s}{c}' for c in coordinates for s in '+-')
-    if not match or match.group(2) not in coordinates:
-        raise PlanError(f'direction_goal: {goal!r} is not a direction of this system; '
-                        f'valid goals: {valid}.')
-    return (-1 if match.group(1) == '-' else 1), coordinates.index(match.group(2))
-
-
-def choose_direction(model: Any, goal: str, scale: float = 1.0) -> tuple[Any, str, Any]:
-    """
-    Pick the library gait (or its reversal) whose net motion per cycle points along ``goal``.
-
-    The score of a candidate is the cosine between its net motion per cycle (fiber
-    coordinates, starting at the identity at rest) and the goal axis; reversals are simulated
-    too (for systems with momentum a reversed gait need not undo the motion).
-
-    :returns: (gait, description of the choice, one-cycle simulation result).
-    :raises PlanError: on a bad goal or when no gait moves that way.
-    """
-    sign, axis = _parse_goal(goal, tuple(model.fiber_coordinates))
-    best = None
-    for spec in _specs(model.system_id):
-        for reverse in (False, True):
-            gait = spec.gait.reversed() if reverse else spec.gait
-            gait = _scaled(model, gait, (spec.name, reverse), scale)
-            try:
-                result = _simulate(model, gait, (spec.name, reverse, scale))
-            except PlanError:
-                continue
-            net = np.asarray(result.net, float)
-            norm = float(np.linalg.norm(net))
-            along = sign * float(net[axis])
-            if norm < 1e-9 or along <= 1e-9:
-                continue
-            score = (along / norm, along)
-            if best is None or score > best[0]:
-                best = (score, spec, reverse, gait, result)
-    if best is None:
-        raise PlanError(f'direction_goal {goal!r}: no library gait of {model.system_id} '
-                        '(nor its reversal) moves that way.')
-    (cosine, _), spec, reverse, gait, result = best
-    pairs = zip(model.fiber_coordinates, result.net, strict=True)
-    shown = ', '.join(f'{c}={v:+.4g}' for c, v in pairs)
-    how = f'{spec.name!r} reversed' if reverse else f'{spec.name!r}'
-    return gait, (f'direction goal {goal}: chose {how} (net per cycle {shown}; alignment '
-                  f'{cosine:.3f})'), result
-
-
-def _select_gait(request: PlanRequest, target: _Target, model: Any,
-                 scale: float) -> tuple[Any, str, Any]:
-    """Return (gait at period 2*pi, label, simulation cache key or a direction's result)."""
-    given = [bool(request.gait), bool(request.expressions), bool(request.direction_goal)]
-    if sum(given) != 1:
-        raise PlanError('give exactly one of gait, expressions or direction_goal '
-                        f'(got {sum(given)}); list the gaits with ListGaits.')
-    errors = _core_module('gait_planner.errors')
-    if request.direction_goal:
-        return choose_direction(model, request.direction_goal, scale)
-    if request.gait:
-        name, reverse = request.gait, False
-        specs = _specs(target.system)
-        names = [s.name for s in specs]
-        if name not in names and name.endswith('_reversed') and name[:-9] in names:
-            name, reverse = name[:-9], True
-        if name not in names:
-            raise PlanError(f'gait: unknown gait {request.gait!r} for {target.system}; '
-                            f'known gaits: {", ".join(names)}.')
-        spec = specs[names.index(name)]
-        gait = spec.gait.reversed() if reverse else spec.gait
-        key: Any = (name, reverse, scale)
-        label = f'{request.gait!r}'
-    else:
-        gaits = _core_module('gait_planner.gaits')
-        try:
-            gait = gaits.expression_gait(target.system, request.expressions,
-                                         params=dict(target.params) or None,
-                                         parameter_set=target.parameter_set)
-        except errors.GaitError as exc:
-            raise PlanError(f'expressions: {exc}') from exc
-        key = ('expressions', tuple(request.expressions), scale)
-        label = 'the expression gait'
-    gait = _scaled(model, gait, key[:-1], scale)
-    return gait, f'planned {label}', key
-
-
-def _scaled(model: Any, gait: Any, key: Any, scale: float) -> Any:
-    """
-    Return the gait at period 2*pi and amplitude ``scale``.
-
-    Cached: rebuilding an expression gait recompiles its expressions.
-    """
-    if scale == 1.0 and abs(float(gait.period) - 2 * math.pi) < 1e-12:
-        return gait
-    full_key = (model.system_id, key, scale)
-    with _LOCK:
-        cached = _SCALED.get(full_key)
-        if cached is None:
-            cached = gait.with_(scale=scale, period=2 * math.pi)
-            if len(_SCALED) > 256:
-                _SCALED.clear()
-            _SCALED[full_key] = cached
-        return cached
 
 
 class _Timed:
@@ -483,7 +124,7 @@ def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None =
     :returns: the plan.
     :raises PlanError: When the request is invalid or cannot be planned (message says why).
     """
-    errors = _core_module('gait_planner.errors')
+    errors = core_module('gait_planner.errors')
     try:
         return _plan(request, overrides or PlannerOverrides(), current_joints)
     except (errors.ModelError, errors.GaitError) as exc:
@@ -494,7 +135,7 @@ def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None =
 
 def _plan(request: PlanRequest, overrides: PlannerOverrides,
           current_joints: dict[str, float] | None) -> Plan:
-    target = _resolve(request.robot, request.system, overrides)
+    target = resolve(request.robot, request.system, overrides)
     period_req = _number(request.period, 'period')
     scale = _number(request.amplitude_scale, 'amplitude_scale') or 1.0
     if not 0.0 <= period_req <= MAX_PERIOD:
@@ -506,8 +147,8 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     cycles = int(request.cycles)
     if not 1 <= cycles <= target.max_cycles:
         raise PlanError(f'cycles: must be between 1 and {target.max_cycles}, got {cycles}.')
-    model = _model(target)
-    gait, label, sim_or_key = _select_gait(request, target, model, scale)
+    model = target_model(target)
+    gait, label, sim_or_key = select_gait(request, target, model, scale)
     joints = target.joints or JointSpec.identity(tuple(model.base_coordinates))
     # The path at period 2*pi: positions (checked once), rates (scale with the period).
     unit = gait
@@ -534,7 +175,7 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
         raise PlanError(f'{gait_name} is not finite along its path.')
     _check_positions(joints, t_check, joints.to_joints(r_check), gait_name)
     gait_dist = _check_singular_path(model, t_check, r_check, gait_name)
-    sim = sim_or_key if hasattr(sim_or_key, 'net') else _simulate(model, unit, sim_or_key)
+    sim = sim_or_key if hasattr(sim_or_key, 'net') else simulate_cycle(model, unit, sim_or_key)
     # Approach from the current joints (at rest) to the gait's start state.
     q1 = joints.to_joints(gait.r(np.array([0.0])))[:, 0]
     v1 = joints.gain * gait.r_dot(np.array([0.0]))[:, 0]
@@ -584,8 +225,8 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     t_pred = np.concatenate([tp_a, Ta + tp_g[1:]])
     r = np.concatenate([joints.to_base(qpa), gait.r(tp_g)[:, 1:]], axis=1)
     r_dot = np.concatenate([vpa / joints.gain[:, None], gait.r_dot(tp_g)[:, 1:]], axis=1)
-    simulate_mod = _core_module('gait_planner.simulate')
-    errors = _core_module('gait_planner.errors')
+    simulate_mod = core_module('gait_planner.simulate')
+    errors = core_module('gait_planner.errors')
     try:
         pred = simulate_mod.predict_motion(model, t_pred, r, r_dot=r_dot, substeps=1)
     except errors.GaitError as exc:

@@ -1,0 +1,114 @@
+"""
+Records of gait planning: the request, the node's overrides, gait listings, the plan, errors.
+
+Defined here so that :mod:`gait_planner.planning` (trajectory building) and
+:mod:`gait_planner.planning_select` (target resolution and gait choice) share them; import
+them from :mod:`gait_planner.planning`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = [
+    'GaitListing',
+    'GaitSummary',
+    'Plan',
+    'PlanError',
+    'PlanRequest',
+    'PlannerOverrides',
+]
+
+
+class PlanError(ValueError):
+    """A plan request is invalid or cannot be planned (the message says why)."""
+
+
+@dataclass(frozen=True)
+class PlanRequest:
+    """The fields of a gait_interfaces/PlanGait request (and of an ExecuteGait goal)."""
+
+    robot: str = ''
+    system: str = ''
+    gait: str = ''
+    expressions: tuple[str, ...] = ()
+    period: float = 0.0
+    cycles: int = 1
+    amplitude_scale: float = 0.0
+    direction_goal: str = ''
+
+
+@dataclass(frozen=True)
+class PlannerOverrides:
+    """Node parameters; zero values mean 'use the robot file's planner settings'."""
+
+    robot: str = ''
+    default_period: float = 0.0
+    knot_spacing: float = 0.0
+    max_cycles: int = 0
+
+
+@dataclass(frozen=True)
+class GaitSummary:
+    """One library gait as gait_interfaces/GaitInfo describes it."""
+
+    name: str
+    system: str
+    description: str = ''
+    source: str = ''
+    claim: str = ''
+    gait_type: str = ''
+    reconstruction: bool = False
+    expressions: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class GaitListing:
+    """The answer of :func:`list_gaits`."""
+
+    gaits: tuple[GaitSummary, ...]
+    message: str = ''
+
+
+@dataclass(frozen=True)
+class Plan:
+    """
+    A planned joint trajectory and the core's prediction of the motion it causes.
+
+    Knot arrays have shape (N,) for ``times`` (seconds from the trajectory start) and (N, J)
+    for ``positions``, ``velocities`` and ``accelerations`` (joint units, joint order of
+    ``joint_names``). ``path_times`` (P,) and ``path_poses`` (P, l) are the predicted fiber
+    pose over the whole trajectory, approach included, starting at the identity.
+    """
+
+    robot: str
+    system: str
+    gait: str
+    message: str
+    joint_names: tuple[str, ...]
+    times: Any
+    positions: Any
+    velocities: Any
+    accelerations: Any
+    approach_duration: float
+    period: float
+    cycles: int
+    fiber_coordinates: tuple[str, ...]
+    group: str
+    path_times: Any
+    path_poses: Any
+    net_displacement_per_cycle: tuple[float, ...]
+    net_displacement: tuple[float, ...]
+    i_geo: tuple[float, ...]
+    i_dyn: tuple[float, ...]
+    gait_type: str
+    min_singular_distance: float
+    cycle_poses: Any = field(default=None)
+    #: Predicted displacement of each cycle, g_k^-1 g_(k+1) (cycles, l).
+    cycle_displacements: Any = field(default=None)
+
+    @property
+    def duration(self) -> float:
+        """Return the duration of the whole trajectory in seconds."""
+        return float(self.times[-1])

@@ -14,7 +14,7 @@ Schema (see the robot YAML files)::
     calibrated: false
     command_timeout: 0.25                    (s, watchdog)
     readback_hz: 20
-    reply_timeout: 0.05                      (s, optional)
+    reply_timeout: 0.1                       (s, optional)
     maestro: {device_number: 12, protocol: compact, crc: false, multiple_targets: true}
     ssc32: {timed_moves: true}
     roboclaw: {deccel_qpps2: null}
@@ -293,7 +293,7 @@ def parse_hardware(mapping: Mapping[str, Any], joint_names: Sequence[str]) -> Ha
     readback_hz = _number(hw, 'readback_hz', '', 20.0, positive=True)
     if readback_hz > 1000:
         raise _fail('readback_hz', f'must be <= 1000, got {readback_hz:g}')
-    reply_timeout = _number(hw, 'reply_timeout', '', 0.05, positive=True)
+    reply_timeout = _number(hw, 'reply_timeout', '', 0.1, positive=True)
     calibrated = _bool(hw, 'calibrated', '', False)
     seen: dict[str, str] = {}
     used: dict[int, str] = {}

@@ -68,7 +68,7 @@ class SerialTransport:
     :meth:`open`/:meth:`close`. Not thread-safe: one thread uses it.
     """
 
-    def __init__(self, url: str, baud: int, *, reply_timeout: float = 0.05,
+    def __init__(self, url: str, baud: int, *, reply_timeout: float = 0.1,
                  write_timeout: float = 0.2, backoff_initial: float = 0.05,
                  backoff_max: float = 1.0,
                  opener: Callable[..., Any] = serial.serial_for_url) -> None:
@@ -212,8 +212,8 @@ class SerialTransport:
         Read bytes until ``decode`` returns a frame; return it.
 
         :raises TransportError: ``timeout`` when no complete frame arrives in time (the
-            partial bytes, and any arriving within one more timeout, are dropped), ``lost``
-            when the port vanished.
+            partial bytes, and any arriving within a quarter timeout more, are dropped),
+            ``lost`` when the port vanished.
         :raises ProtocolError: When the bytes are corrupt (counted; the input is flushed).
         """
         port = self._require()
@@ -235,9 +235,11 @@ class SerialTransport:
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 self.stats.timeouts += 1
-                # A late reply must not pass for the answer to the next request: wait one
-                # more reply timeout and drop whatever arrives (counted as stale bytes).
-                time.sleep(self.reply_timeout)
+                # A late reply must not pass for the answer to the next request: wait a
+                # quarter of the timeout more and drop whatever arrived (stale bytes). Later
+                # ones are dropped before the next request; only a reply later than that
+                # can still be mistaken for the next one.
+                time.sleep(0.25 * self.reply_timeout)
                 self.discard_input()
                 raise TransportError(f'no reply on {self.url} within '
                                      f'{self.reply_timeout:g} s', 'timeout')

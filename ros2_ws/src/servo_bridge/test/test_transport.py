@@ -32,6 +32,14 @@ def test_loop_url_timeout_and_corruption_are_counted():
         assert t.request(mp.encode_position_reply(100), mp.decode_position) == 100
 
 
+def test_unasked_bytes_are_dropped_before_a_request():
+    with SerialTransport('loop://', 115200, reply_timeout=0.2) as t:
+        t.write(b'\x01\x02\x03')  # a late reply, as far as the next request can tell
+        time.sleep(0.01)
+        assert t.request(mp.encode_position_reply(6000), mp.decode_position) == 6000
+        assert t.stats.stale_bytes == 3
+
+
 def test_unopenable_port_names_it():
     t = SerialTransport('/nonexistent/tty-servo', 115200)
     with pytest.raises(TransportError, match='/nonexistent/tty-servo') as info:

@@ -21,10 +21,9 @@ from typing import Any
 from gait_executor.loop import FixedRateLoop
 from gait_executor.sampler import JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler
 from gait_interfaces.msg import ExecutorState
+from gait_planner.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
-import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -274,23 +273,7 @@ class ExecutorNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Run the executor node until Ctrl-C or SIGTERM."""
-    rclpy.init(args=args)
-    node = ExecutorNode()
-    executor = MultiThreadedExecutor(num_threads=2)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        if rclpy.ok():  # a take interrupted by the shutdown is not an error
-            raise
-    finally:
-        node.shutdown()
-        executor.shutdown()
-        node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
+    spin_node(ExecutorNode, args, num_threads=2, before_destroy=ExecutorNode.shutdown)
 
 
 if __name__ == '__main__':

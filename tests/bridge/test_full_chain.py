@@ -4,10 +4,10 @@ The whole chain as separate processes over DDS: planner + executor + bridge + em
 The planner plans a library gait of the robot (``~/plan_gait``), the test hands the
 trajectory to the executor (its ``trajectory_topic``), the executor streams
 ``/joint_commands``, the bridge turns them into bytes on the emulator's pty. The emulator's
-positions must track the commanded trajectory and ``/joint_states`` must be the emulator's
-read-back. lego_pivoting_snake runs on its Maestro and, through a variant of its robot file
-found first on ``$GAIT_ROBOT_CONFIG_PATH``, on an SSC-32; vi_snakeboard on its RoboClaw.
-"""
+positions must track the executor's commands (which end on the planned trajectory's end),
+and ``/joint_states`` must be the emulator's read-back. lego_pivoting_snake runs on its
+Maestro and, through a variant of its robot file found first on ``$GAIT_ROBOT_CONFIG_PATH``,
+on an SSC-32; vi_snakeboard on its RoboClaw, starting at a regular shape (a1 != a2)."""
 
 from __future__ import annotations
 

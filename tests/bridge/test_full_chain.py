@@ -7,7 +7,8 @@ trajectory to the executor (its ``trajectory_topic``), the executor streams
 positions must track the executor's commands (which end on the planned trajectory's end),
 and ``/joint_states`` must be the emulator's read-back. lego_pivoting_snake runs on its
 Maestro and, through a variant of its robot file found first on ``$GAIT_ROBOT_CONFIG_PATH``,
-on an SSC-32; vi_snakeboard on its RoboClaw, starting at a regular shape (a1 != a2)."""
+on an SSC-32; vi_snakeboard on its RoboClaw, starting at a regular shape (a1 != a2).
+"""
 
 from __future__ import annotations
 

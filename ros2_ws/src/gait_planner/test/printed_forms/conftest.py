@@ -87,6 +87,83 @@ def random_shapes(rng: np.random.Generator, m: int, *, count: int = N_SHAPES,
     return np.array(out)
 
 
+#: Parameter draw of a test module: rng -> parameter values by name.
+ParamsFn = Callable[[np.random.Generator], dict[str, float]]
+#: A printed closed form at shape r (a row of random_shapes) and parameter values p.
+PrintedFn = Callable[[np.ndarray, dict[str, float]], Any]
+
+
+class PrintedChecks:
+    """
+    The comparisons the mixed/dynamic modules (Trikke, snakeboards) share.
+
+    Each draws ``rng = default_rng(seed)``, then the random shapes (rows of
+    :func:`random_shapes`, m = the system's base dimension, filtered by ``keep``), then one
+    parameter set per shape with ``params(rng)``, and returns the worst error; the test module
+    asserts it against :data:`REL_TOL`.
+    """
+
+    def __init__(self, reduced: Callable[[str], Any],
+                 evaluator: Callable[[Any], SymbolicEvaluator]) -> None:
+        """Remember the session's memoised reduce and evaluator factory."""
+        self._reduced = reduced
+        self._evaluator = evaluator
+
+    def _draw(self, system_id: str, seed: int, keep: Callable[[np.ndarray], bool] | None
+              ) -> tuple[Any, SymbolicEvaluator, np.random.Generator, np.ndarray]:
+        rm = self._reduced(system_id)
+        rng = np.random.default_rng(seed)
+        return rm, self._evaluator(rm), rng, random_shapes(rng, rm.m, keep=keep)
+
+    def mass_blocks(self, system_id: str, seed: int, params: ParamsFn, printed: PrintedFn,
+                    keep: Callable[[np.ndarray], bool] | None = None) -> float:
+        """Return the worst rel_error of the derived I, IA and m against ``printed`` (3 blocks)."""
+        rm, ev, rng, shapes = self._draw(system_id, seed, keep)
+        worst = 0.0
+        for r in shapes:
+            p = params(rng)
+            expected = printed(r, p)
+            for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected, strict=True):
+                worst = max(worst, rel_error(ev(blk, r, p), exp))
+        return worst
+
+    def constraint_rows(self, system_id: str, seed: int, params: ParamsFn, printed: PrintedFn,
+                        keep: Callable[[np.ndarray], bool] | None = None) -> float:
+        """
+        Return the worst parallel_error of each derived row [omega_xi, omega_r] and its print.
+
+        ``printed(r, p)`` returns the printed (xi block, r block) of the rows; every row is
+        compared (the printed rows are normalised differently, hence parallelism).
+        """
+        rm, ev, rng, shapes = self._draw(system_id, seed, keep)
+        worst = 0.0
+        for r in shapes:
+            p = params(rng)
+            derived = np.hstack([ev(rm.omega_xi, r, p), ev(rm.omega_r, r, p)])
+            rows = np.hstack(printed(r, p))
+            for i in range(rm.k):
+                worst = max(worst, parallel_error(derived[i], rows[i]))
+        return worst
+
+    def momentum(self, system_id: str, seed: int, params: ParamsFn, printed_omega: PrintedFn,
+                 printed_momentum: PrintedFn,
+                 keep: Callable[[np.ndarray], bool] | None = None) -> tuple[float, float]:
+        """
+        Return the worst rel_errors of Omega and of p's coefficients Omega [I, IA].
+
+        :returns: (worst error of Omega, worst error of the momentum coefficients).
+        """
+        rm, ev, rng, shapes = self._draw(system_id, seed, keep)
+        worst_omega = worst_p = 0.0
+        for r in shapes:
+            p = params(rng)
+            Om = ev(rm.Omega, r, p).reshape(1, rm.l)
+            worst_omega = max(worst_omega, rel_error(Om[0], printed_omega(r, p)))
+            coeffs = np.hstack([Om @ ev(rm.I, r, p), Om @ ev(rm.IA, r, p)]).ravel()
+            worst_p = max(worst_p, rel_error(coeffs, printed_momentum(r, p)))
+        return worst_omega, worst_p
+
+
 @pytest.fixture(scope='session')
 def reduced(request: pytest.FixtureRequest) -> Callable[[str], Any]:
     """
@@ -138,3 +215,10 @@ def tools() -> Any:
         REL_TOL = REL_TOL
 
     return Tools
+
+
+@pytest.fixture(scope='session')
+def checks(reduced: Callable[[str], Any],
+           evaluator: Callable[[Any], SymbolicEvaluator]) -> PrintedChecks:
+    """Return the shared printed-form comparisons (:class:`PrintedChecks`)."""
+    return PrintedChecks(reduced, evaluator)

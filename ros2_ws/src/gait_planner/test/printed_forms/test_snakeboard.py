@@ -72,9 +72,14 @@ def _params(rng: np.random.Generator) -> dict[str, float]:
             'J_r': float(Jr), 'J_w': float(Jw)}
 
 
+def _regular(r) -> bool:
+    """Return True away from sin a1 = 0 (normalisation) and cos a1 = 0 (singular)."""
+    return abs(sin(2 * r[0])) > 0.2
+
+
 def _shapes(rng, tools):
     """Return shapes away from sin a1 = 0 (normalisation) and cos a1 = 0 (singular)."""
-    return tools.random_shapes(rng, 2, keep=lambda r: abs(sin(2 * r[0])) > 0.2)
+    return tools.random_shapes(rng, 2, keep=_regular)
 
 
 def test_classification(reduced) -> None:
@@ -97,35 +102,19 @@ def test_mass_matrix(reduced, evaluator, tools) -> None:
     assert worst < tools.REL_TOL
 
 
-def test_constraints(reduced, evaluator, tools) -> None:
+def test_constraints(checks, tools) -> None:
     """Eqs. 7.15-7.16: each wheel set's derived row is parallel to the printed one."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7411)
-    worst = 0.0
-    for r in tools.random_shapes(rng, 2):
-        p = _params(rng)
-        derived = np.hstack([ev(rm.omega_xi, r, p), ev(rm.omega_r, r, p)])
-        printed = np.hstack(printed_constraints(r[0], p['L']))
-        for i in range(2):
-            worst = max(worst, tools.parallel_error(derived[i], printed[i]))
+    worst = checks.constraint_rows(SYSTEM, 7411, _params,
+                                   lambda r, p: printed_constraints(r[0], p['L']))
     assert worst < tools.REL_TOL
 
 
-def test_generalized_momentum(reduced, evaluator, tools) -> None:
+def test_generalized_momentum(checks, tools) -> None:
     """Eq. 7.17: p = L M cot a1 xi1 + L^2 M xi3 + J_r a2_dot (Omega = (L cot a1, 0, 1))."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7412)
-    worst = 0.0
-    for r in _shapes(rng, tools):
-        p = _params(rng)
-        Om = ev(rm.Omega, r, p).reshape(1, 3)
-        worst = max(worst, tools.rel_error(Om[0], [p['L'] / np.tan(r[0]), 0.0, 1.0]))
-        coeffs = np.hstack([Om @ ev(rm.I, r, p), Om @ ev(rm.IA, r, p)]).ravel()
-        worst = max(worst, tools.rel_error(coeffs, printed_momentum(r[0], p['M'], p['L'],
-                                                                    p['J_r'])))
-    assert worst < tools.REL_TOL
+    worst = checks.momentum(
+        SYSTEM, 7412, _params, lambda r, p: [p['L'] / np.tan(r[0]), 0.0, 1.0],
+        lambda r, p: printed_momentum(r[0], p['M'], p['L'], p['J_r']), keep=_regular)
+    assert max(worst) < tools.REL_TOL
 
 
 def test_connection_and_gamma(reduced, evaluator, tools) -> None:

@@ -120,9 +120,14 @@ def _lams(p: dict[str, float]) -> tuple[float, float, float]:
     return p['M_L'], p['J_L'], p['L']
 
 
+def _regular(r) -> bool:
+    """Return True away from sin a1 = 0 (Omega's normalisation singularity)."""
+    return abs(sin(r[0])) > 0.1
+
+
 def _shapes(rng, tools):
     """Return 50 shapes away from sin a1 = 0 (Omega's normalisation singularity)."""
-    return tools.random_shapes(rng, 1, keep=lambda r: abs(sin(r[0])) > 0.1)
+    return tools.random_shapes(rng, 1, keep=_regular)
 
 
 def test_classification(reduced) -> None:
@@ -131,49 +136,27 @@ def test_classification(reduced) -> None:
     assert (rm.system_type, rm.l, rm.m, rm.k) == ('purely_dynamic', 3, 1, 2)
 
 
-def test_mass_matrix_blocks(reduced, evaluator, tools) -> None:
+def test_mass_matrix_blocks(checks, tools) -> None:
     """Eqs. 7.5-7.6: I, IA and m for random parameters."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7310)
-    worst = 0.0
-    for r in tools.random_shapes(rng, 1):
-        p = _general_params(rng)
-        expected = printed_blocks(r[0], *p.values())
-        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected, strict=True):
-            worst = max(worst, tools.rel_error(ev(blk, r, p), exp))
+    worst = checks.mass_blocks(SYSTEM, 7310, _general_params,
+                               lambda r, p: printed_blocks(r[0], *p.values()))
     assert worst < tools.REL_TOL
 
 
-def test_constraints(reduced, evaluator, tools) -> None:
+def test_constraints(checks, tools) -> None:
     """Eq. 7.7: each wheel's derived constraint row is parallel to the printed one."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7311)
-    worst = 0.0
-    for r in tools.random_shapes(rng, 1):
-        p = _general_params(rng)
-        derived = np.hstack([ev(rm.omega_xi, r, p), ev(rm.omega_r, r, p)])
-        printed = np.hstack(printed_constraints(r[0], p['L'], p['R']))
-        for i in range(2):
-            worst = max(worst, tools.parallel_error(derived[i], printed[i]))
+    worst = checks.constraint_rows(SYSTEM, 7311, _general_params,
+                                   lambda r, p: printed_constraints(r[0], p['L'], p['R']))
     assert worst < tools.REL_TOL
 
 
-def test_generalized_momentum(reduced, evaluator, tools) -> None:
+def test_generalized_momentum(checks, tools) -> None:
     """Eq. 7.8: p = Omega (I xi + IA a1_dot) with Omega = ((R + L cos a1)/sin a1, 0, 1)."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7312)
-    worst = 0.0
-    for r in _shapes(rng, tools):
-        p = _general_params(rng)
-        Om = ev(rm.Omega, r, p).reshape(1, 3)
-        printed_Om = [(p['R'] + p['L'] * cos(r[0])) / sin(r[0]), 0.0, 1.0]
-        worst = max(worst, tools.rel_error(Om[0], printed_Om))
-        coeffs = np.hstack([Om @ ev(rm.I, r, p), Om @ ev(rm.IA, r, p)]).ravel()
-        worst = max(worst, tools.rel_error(coeffs, printed_momentum(r[0], *p.values())))
-    assert worst < tools.REL_TOL
+    worst = checks.momentum(
+        SYSTEM, 7312, _general_params,
+        lambda r, p: [(p['R'] + p['L'] * cos(r[0])) / sin(r[0]), 0.0, 1.0],
+        lambda r, p: printed_momentum(r[0], *p.values()), keep=_regular)
+    assert max(worst) < tools.REL_TOL
 
 
 def test_connection_and_gamma(reduced, evaluator, tools) -> None:

@@ -119,53 +119,29 @@ def test_classification(reduced) -> None:
     assert (rm.system_type, rm.l, rm.m, rm.k) == ('mixed', 3, 2, 2)
 
 
-def test_mass_matrix_blocks(reduced, evaluator, tools) -> None:
+def test_mass_matrix_blocks(checks, tools) -> None:
     """Erratum 13: the consistent reading of the OCR-garbled I, IA and m."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7420)
-    worst = 0.0
-    for r in tools.random_shapes(rng, 2):
-        p = _params(rng)
-        expected = printed_blocks(r[0], r[1], p['m'], p['L'], p['R'])
-        for blk, exp in zip((rm.I, rm.IA, rm.m_matrix), expected, strict=True):
-            worst = max(worst, tools.rel_error(ev(blk, r, p), exp))
+    worst = checks.mass_blocks(SYSTEM, 7420, _params,
+                               lambda r, p: printed_blocks(r[0], r[1], p['m'], p['L'], p['R']))
     assert worst < tools.REL_TOL
 
 
-def test_constraints(reduced, evaluator, tools) -> None:
+def test_constraints(checks, tools) -> None:
     """Eqs. 7.21-7.22: each wheel's derived constraint row is parallel to the printed one."""
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7421)
-    worst = 0.0
-    for r in tools.random_shapes(rng, 2):
-        p = _params(rng)
-        derived = np.hstack([ev(rm.omega_xi, r, p), ev(rm.omega_r, r, p)])
-        printed = np.hstack(printed_constraints(r[0], r[1], p['L'], p['R']))
-        for i in range(2):
-            worst = max(worst, tools.parallel_error(derived[i], printed[i]))
+    worst = checks.constraint_rows(
+        SYSTEM, 7421, _params, lambda r, p: printed_constraints(r[0], r[1], p['L'], p['R']))
     assert worst < tools.REL_TOL
 
 
-def test_generalized_momentum(reduced, evaluator, tools) -> None:
+def test_generalized_momentum(checks, tools) -> None:
     """
     Omega = (w1 x w2)/sin(a1 - a2) and p of (7.23) with Table 7.11's p_xi, p_alpha.
 
     Erratum 13: correct once I and IA are read consistently.
     """
-    rm = reduced(SYSTEM)
-    ev = evaluator(rm)
-    rng = np.random.default_rng(7422)
-    worst_O = worst_p = 0.0
-    for r in tools.random_shapes(rng, 2, keep=_regular):
-        p = _params(rng)
-        Om = ev(rm.Omega, r, p).reshape(1, 3)
-        worst_O = max(worst_O, tools.rel_error(Om[0], printed_Omega(r[0], r[1], p['L'],
-                                                                    p['R'])))
-        coeffs = np.hstack([Om @ ev(rm.I, r, p), Om @ ev(rm.IA, r, p)]).ravel()
-        worst_p = max(worst_p, tools.rel_error(coeffs, printed_momentum(r[0], r[1], p['m'],
-                                                                        p['L'], p['R'])))
+    worst_O, worst_p = checks.momentum(
+        SYSTEM, 7422, _params, lambda r, p: printed_Omega(r[0], r[1], p['L'], p['R']),
+        lambda r, p: printed_momentum(r[0], r[1], p['m'], p['L'], p['R']), keep=_regular)
     assert worst_O < tools.REL_TOL
     assert worst_p < tools.REL_TOL
 

@@ -5,7 +5,7 @@ string[] fiber_coordinates
 # fiber coordinate).
 float64[] net_displacement_per_cycle
 # Net fiber displacement at the end of the planned trajectory (the approach from the current
-# joints and all requested cycles), starting at the identity at rest.
+# joints, all requested cycles and the departure to rest), starting at the identity at rest.
 float64[] net_displacement
 # Geometric phase I_GEO = closed integral of -A dr over one cycle (body frame, eq 6.2).
 float64[] i_geo

@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from gait_planner.planning_approach import approach, JointSpec, quintic, shortest_period
+from gait_planner.planning_approach import (
+    approach, departure, JointSpec, quintic, shortest_period)
 from gait_planner.planning_records import (GaitListing, GaitSummary, Plan, PlanError,
                                            PlannerOverrides, PlanRequest)
 from gait_planner.planning_select import (choose_direction, core_module, known_robots,
@@ -193,8 +194,19 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
         raise PlanError('cannot reach the gait start from the current joints '
                         f'{np.round(q0, 4).tolist()} within the joint limits.')
     Ta = app.duration
+    # Departure from the gait's end state to rest: a cycle ends moving, and stopping in zero
+    # time would ask the joints for unbounded acceleration.
+    Tg = cycles * period
+    qe = joints.to_joints(gait.r(np.array([Tg])))[:, 0]
+    ve = joints.gain * gait.r_dot(np.array([Tg]))[:, 0]
+    ae = joints.gain * gait.r_ddot(np.array([Tg]))[:, 0]
+    dep = departure(joints, qe, ve, ae)
+    if dep is None:
+        raise PlanError('cannot bring the joints to rest after the gait within the joint '
+                        'limits.')
+    Td = dep.duration
     spacing = target.knot_spacing
-    if (Ta + cycles * period) / spacing > MAX_KNOTS:
+    if (Ta + Tg + Td) / spacing > MAX_KNOTS:
         raise PlanError(f'the trajectory would have more than {MAX_KNOTS} knots '
                         f'({cycles} x {period:g} s at {spacing:g} s spacing); ask for fewer '
                         'cycles or a shorter period.')
@@ -208,12 +220,17 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     qg = joints.to_joints(r_g)
     vg = joints.gain[:, None] * gait.r_dot(t_g)
     ag = joints.gain[:, None] * gait.r_ddot(t_g)
-    times = np.concatenate([t_a, Ta + t_g[1:]])
-    q = np.concatenate([qa, qg[:, 1:]], axis=1)
-    v = np.concatenate([va, vg[:, 1:]], axis=1)
-    a = np.concatenate([aa, ag[:, 1:]], axis=1)
+    n_d = max(2, math.ceil(Td / spacing))
+    t_d = np.linspace(0.0, Td, n_d + 1)
+    qd, vd, ad = dep.sample(qe, ve, ae, t_d)
+    _check_positions(joints, t_d, qd, 'the departure')
+    times = np.concatenate([t_a, Ta + t_g[1:], Ta + Tg + t_d[1:]])
+    q = np.concatenate([qa, qg[:, 1:], qd[:, 1:]], axis=1)
+    v = np.concatenate([va, vg[:, 1:], vd[:, 1:]], axis=1)
+    a = np.concatenate([aa, ag[:, 1:], ad[:, 1:]], axis=1)
     dist = min(_check_singular_path(model, t_a, joints.to_base(qa), 'the approach'),
-               gait_dist)
+               gait_dist,
+               _check_singular_path(model, t_d, joints.to_base(qd), 'the departure'))
     # Prediction over the whole trajectory, approach included (eqs. 5.7-5.9), on a grid
     # of at most _PREDICTION_SPACING seconds (the curve is smooth; the cubic Hermite
     # interpolation of predict_motion is far inside the tolerance there).
@@ -222,9 +239,13 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     tp_a = np.linspace(0.0, Ta, n_pa + 1)
     tp_g = np.linspace(0.0, cycles * period, cycles * n_pg + 1)
     qpa, vpa, _ = quintic(q0, q1, v1, a1, Ta, tp_a)
-    t_pred = np.concatenate([tp_a, Ta + tp_g[1:]])
-    r = np.concatenate([joints.to_base(qpa), gait.r(tp_g)[:, 1:]], axis=1)
-    r_dot = np.concatenate([vpa / joints.gain[:, None], gait.r_dot(tp_g)[:, 1:]], axis=1)
+    tp_d = np.linspace(0.0, Td, max(8, math.ceil(Td / _PREDICTION_SPACING)) + 1)
+    qpd, vpd, _ = dep.sample(qe, ve, ae, tp_d)
+    t_pred = np.concatenate([tp_a, Ta + tp_g[1:], Ta + Tg + tp_d[1:]])
+    r = np.concatenate([joints.to_base(qpa), gait.r(tp_g)[:, 1:], joints.to_base(qpd)[:, 1:]],
+                       axis=1)
+    r_dot = np.concatenate([vpa / joints.gain[:, None], gait.r_dot(tp_g)[:, 1:],
+                            vpd[:, 1:] / joints.gain[:, None]], axis=1)
     simulate_mod = core_module('gait_planner.simulate')
     errors = core_module('gait_planner.errors')
     try:
@@ -240,7 +261,8 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
                                                         group.matrix(bounds[k + 1])))
                            for k in range(cycles)], dtype=float)
     msg = [f'{label} for {target.robot or target.system}: {cycles} cycle(s) of {period:g} s '
-           f'after a {Ta:.3f} s approach ({app.limited_by}); {times.size - 1} knots']
+           f'after a {Ta:.3f} s approach ({app.limited_by}), then {Td:.3f} s to rest; '
+           f'{times.size - 1} knots']
     if label.startswith('direction goal'):
         msg[0] = f'{label}; {cycles} cycle(s) of {period:g} s after a {Ta:.3f} s approach'
     msg.extend(notes)
@@ -248,7 +270,7 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
         robot=target.robot, system=target.system, gait=getattr(gait, 'name', 'gait'),
         message='; '.join(msg) + '.', joint_names=joints.names, times=times[1:],
         positions=q[:, 1:].T, velocities=v[:, 1:].T, accelerations=a[:, 1:].T,
-        approach_duration=Ta, period=period, cycles=cycles,
+        approach_duration=Ta, period=period, cycles=cycles, departure_duration=Td,
         fiber_coordinates=tuple(model.fiber_coordinates), group=model.group.name,
         path_times=t_pred, path_poses=np.asarray(pred.g),
         net_displacement_per_cycle=tuple(float(x) for x in sim.net),

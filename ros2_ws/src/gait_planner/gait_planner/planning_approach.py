@@ -5,8 +5,10 @@ Pure numpy (no ROS). :class:`JointSpec` is what the planner needs to know of a r
 (the robot configuration's map ``joint = offset + gain * base`` and limits, or the identity for
 a bare system). :func:`approach` builds the quintic from the current joint state at rest to the
 gait's start state (position, velocity, acceleration) in the shortest duration within the
-limits. :func:`shortest_period` gives the shortest cycle period a gait's path allows: joint
-velocities scale with 1/period and accelerations with 1/period^2 along a fixed path.
+limits; :func:`departure` is its mirror image, from the gait's end state to rest (a gait cycle
+ends moving, and a robot cannot stop in zero time). :func:`shortest_period` gives the shortest
+cycle period a gait's path allows: joint velocities scale with 1/period and accelerations with
+1/period^2 along a fixed path.
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ['Approach', 'JointSpec', 'approach', 'quintic', 'shortest_period']
+__all__ = ['Approach', 'Departure', 'JointSpec', 'approach', 'departure', 'quintic',
+           'shortest_period']
 
 
 @dataclass(frozen=True)
@@ -126,6 +129,48 @@ def approach(joints: JointSpec, q0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
         last = reason
         T *= 1.05
     return None
+
+
+@dataclass(frozen=True)
+class Departure:
+    """The departure segment: rest position, duration and what bounded the duration."""
+
+    stop: np.ndarray
+    duration: float
+    limited_by: str
+
+    def sample(self, q_end: np.ndarray, v_end: np.ndarray, a_end: np.ndarray,
+               t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Evaluate the departure at times t in [0, duration] after the gait's end.
+
+        The time-reversed approach from rest at ``stop`` to (q_end, -v_end, a_end): position
+        P(t) = Q(T - t), velocity -Q'(T - t), acceleration Q''(T - t).
+        """
+        T = self.duration
+        q, v, a = quintic(self.stop, q_end, -v_end, a_end, T, T - np.asarray(t, float))
+        return q, -v, a
+
+
+def departure(joints: JointSpec, q_end: np.ndarray, v_end: np.ndarray,
+              a_end: np.ndarray, *, min_duration: float = 1.0) -> Departure | None:
+    """
+    Return the shortest quintic from the gait's end state (q, v, a) to rest within the limits.
+
+    The rest position is the end position carried on by a fraction of the end velocity (as a
+    braking joint would), clipped to the position limits; of a few such fractions the one
+    with the shortest duration is kept. Like the approach it lasts at least ``min_duration``
+    seconds, a gentle stop.
+
+    :returns: the departure, or None when none respects the limits.
+    """
+    best: Departure | None = None
+    for carry in (0.3, 0.5, 0.2, 0.1, 0.0):
+        stop = np.clip(q_end + carry * v_end, joints.position_min, joints.position_max)
+        found = approach(joints, stop, q_end, -v_end, a_end, min_duration=min_duration)
+        if found is not None and (best is None or found.duration < best.duration):
+            best = Departure(stop, found.duration, found.limited_by)
+    return best
 
 
 def shortest_period(joints: JointSpec, r_dot_unit: np.ndarray,

@@ -105,6 +105,8 @@ class Plan:
     gait_type: str
     min_singular_distance: float
     cycle_poses: Any = field(default=None)
+    #: Seconds from the end of the last cycle to rest (the departure segment).
+    departure_duration: float = 0.0
     #: Predicted displacement of each cycle, g_k^-1 g_(k+1) (cycles, l).
     cycle_displacements: Any = field(default=None)
 

@@ -45,7 +45,12 @@ def test_every_library_gait_of_every_robot_plans_within_the_limits(robot):
             assert np.max(np.abs(v[:, j])) <= lim.velocity * (1 + 1e-6)
             assert np.max(np.abs(a[:, j])) <= lim.acceleration * (1 + 1e-6)
         assert np.all(np.diff(plan.times) > 0) and plan.times[0] > 0.0
-        assert plan.duration == pytest.approx(plan.approach_duration + plan.period)
+        assert plan.duration == pytest.approx(plan.approach_duration + plan.period
+                                              + plan.departure_duration)
+        # The trajectory ends at rest: the executor's hold is then continuous.
+        assert plan.velocities[-1] == pytest.approx(np.zeros(len(config.joints)), abs=1e-9)
+        assert plan.accelerations[-1] == pytest.approx(np.zeros(len(config.joints)),
+                                                       abs=1e-9)
 
 
 def test_knots_are_consistent_and_the_approach_joins_the_gait_smoothly():
@@ -63,7 +68,14 @@ def test_knots_are_consistent_and_the_approach_joins_the_gait_smoothly():
     ja = int(np.argmin(np.abs(t - plan.approach_duration)))
     gait = get_gait('vi_snakeboard', 'KD_phi1')
     assert q[ja] == pytest.approx(gait.r(np.array([0.0]))[:, 0], abs=1e-9)
-    assert plan.duration == pytest.approx(plan.approach_duration + 6.0)
+    assert plan.duration == pytest.approx(plan.approach_duration + 6.0
+                                          + plan.departure_duration)
+    # A closed gait ends its cycles in its start state (position and velocity): the
+    # departure to rest starts from there, without a jump (finite differences above).
+    jd = int(np.argmin(np.abs(t - plan.approach_duration - 6.0)))
+    assert q[jd] == pytest.approx(q[ja], abs=1e-9)
+    assert v[jd] == pytest.approx(v[ja], abs=1e-9)
+    assert np.max(np.abs(v[jd])) > 0.1  # the gait ends moving; the departure stops it
     # The prediction covers the whole trajectory, approach included, from the identity.
     assert plan.path_times[0] == 0.0 and plan.path_times[-1] == pytest.approx(plan.duration)
     assert plan.path_poses[0] == pytest.approx([0.0, 0.0, 0.0])

@@ -89,6 +89,8 @@ class Series:
     #: Odometry: times and poses (x, y, unwrapped yaw), shape (n, 3).
     odom_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     odom: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Odometry rates (x_dot, y_dot, yaw_dot) in the odom frame from its twist, shape (n, 3).
+    odom_rate: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     #: Predicted path poses (x, y, yaw), shape (m, 3), in the planner's odom frame.
     path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     prediction: Any = None
@@ -119,6 +121,7 @@ def load_series(path: Path | str) -> Series:
         meas: dict[str, tuple[list[float], list[float]]] = {}
         odom_t: list[float] = []
         odom: list[tuple[float, float, float]] = []
+        odom_rate: list[tuple[float, float, float]] = []
         exec_rows: list[tuple[float, float, int]] = []
         executor_duration: float | None = None
         for message in bag.messages(present):
@@ -141,6 +144,11 @@ def load_series(path: Path | str) -> Series:
                 stamp = msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
                 odom_t.append((stamp - out.start_ns) * 1e-9 if stamp else t)
                 odom.append((pose.position.x, pose.position.y, _yaw(pose.orientation)))
+                # nav_msgs/Odometry: twist in the child (body) frame; rates in the odom frame.
+                yaw, tw = odom[-1][2], msg.twist.twist
+                c, s = math.cos(yaw), math.sin(yaw)
+                odom_rate.append((c * tw.linear.x - s * tw.linear.y,
+                                  s * tw.linear.x + c * tw.linear.y, tw.angular.z))
             elif message.topic == T_PREDICTION:
                 out.prediction = msg
             elif message.topic == T_PATH:
@@ -168,6 +176,7 @@ def load_series(path: Path | str) -> Series:
     out.meas_q = {k: np.array(v[1]) for k, v in meas.items()}
     out.odom_t = np.array(odom_t)
     out.odom = np.array(odom).reshape(-1, 3)
+    out.odom_rate = np.array(odom_rate).reshape(-1, 3)
     if len(out.odom):
         out.odom[:, 2] = np.unwrap(out.odom[:, 2])
     if exec_rows:
@@ -306,11 +315,33 @@ def _relative_error(pred: np.ndarray, meas: np.ndarray, coords: Sequence[str]) -
 def _measured(series: Series, t0: float, t1: float, coords: Sequence[str]) -> np.ndarray | None:
     if len(series.odom_t) < 2 or t0 < series.odom_t[0] - 0.05 or t1 > series.odom_t[-1] + 0.05:
         return None
-    pose = [np.array([np.interp(t, series.odom_t, series.odom[:, i]) for i in range(3)])
-            for t in (t0, t1)]
+    pose = [_odom_pose(series, t) for t in (t0, t1)]
     rel = se2_relative(pose[0], pose[1])
     full = {'x': rel[0], 'y': rel[1], 'theta': rel[2]}
     return np.array([full.get(c, np.nan) for c in coords])
+
+
+def _odom_pose(series: Series, t: float) -> np.ndarray:
+    """
+    Return the odometry pose (x, y, yaw) at time t.
+
+    Between two samples the pose is the cubic Hermite interpolant of the poses and their
+    rates (from the twist), exact to fourth order; linear when the odometry has no twist.
+    Samples may be tens of milliseconds apart on a loaded machine, and a moving body curves
+    in between.
+    """
+    ts, poses = series.odom_t, series.odom
+    k = int(np.clip(np.searchsorted(ts, t) - 1, 0, len(ts) - 2))
+    h = float(ts[k + 1] - ts[k])
+    s = float(np.clip((t - ts[k]) / h, 0.0, 1.0)) if h > 0 else 0.0
+    p0, p1 = poses[k], poses[k + 1]
+    rates = series.odom_rate
+    if len(rates) != len(ts) or not np.any(rates):
+        return p0 + s * (p1 - p0)
+    m0, m1 = rates[k] * h, rates[k + 1] * h
+    h00, h10 = 2 * s ** 3 - 3 * s ** 2 + 1, s ** 3 - 2 * s ** 2 + s
+    h01, h11 = -2 * s ** 3 + 3 * s ** 2, s ** 3 - s ** 2
+    return h00 * p0 + h10 * m0 + h01 * p1 + h11 * m1
 
 
 def _window(series: Series) -> tuple[np.ndarray, np.ndarray] | None:

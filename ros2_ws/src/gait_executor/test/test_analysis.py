@@ -231,3 +231,29 @@ def test_each_cycle_has_its_own_prediction_when_the_planner_gives_it(tmp_path: P
         net = compose(net, d)
     assert result.predicted_net == pytest.approx(net)
     assert result.measured_net == pytest.approx(net, abs=2 * TOL)
+
+
+def test_odometry_between_sparse_samples_follows_the_twist() -> None:
+    """
+    A body on a circle, odometry every 0.1 s with its twist: the pose between samples.
+
+    The cubic Hermite interpolant of poses and twist-derived rates is compared with the
+    circle itself; linear interpolation of the same samples is 100x worse.
+    """
+    from gait_executor.analysis import _odom_pose, Series
+
+    w, v = 1.5, 1.2  # yaw rate, forward speed: a circle of radius v / w
+
+    def exact(t: float) -> np.ndarray:
+        return np.array([v / w * math.sin(w * t), v / w * (1 - math.cos(w * t)), w * t])
+
+    ts = np.arange(0.0, 2.0, 0.1)
+    poses = np.array([exact(t) for t in ts])
+    rates = np.array([(v * math.cos(w * t), v * math.sin(w * t), w) for t in ts])
+    series = Series(odom_t=ts, odom=poses, odom_rate=rates)
+    linear = Series(odom_t=ts, odom=poses, odom_rate=np.zeros_like(rates))
+    for t in (0.05, 0.73, 1.41):
+        err = np.max(np.abs(_odom_pose(series, t) - exact(t)))
+        err_linear = np.max(np.abs(_odom_pose(linear, t) - exact(t)))
+        assert err < 1e-4
+        assert err_linear > 100 * err

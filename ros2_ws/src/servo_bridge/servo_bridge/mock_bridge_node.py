@@ -16,10 +16,10 @@ import math
 import threading
 from typing import Any
 
+from gait_planner.ros import spin_node
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from servo_bridge.twin import DigitalTwin, JointMap, TwinError, TwinState
@@ -192,25 +192,7 @@ class MockBridgeNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Run the mock bridge until Ctrl-C or SIGTERM."""
-    rclpy.init(args=args)
-    try:
-        node = MockBridgeNode()
-    except BaseException:
-        rclpy.try_shutdown()
-        raise
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        if rclpy.ok():  # a take interrupted by the shutdown is not an error
-            raise
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(MockBridgeNode, args)
 
 
 if __name__ == '__main__':

@@ -10,7 +10,6 @@ import pytest
 
 from gait_planner.errors import GaitError
 from gait_planner.expr import compile_expression, ExpressionError, FUNCTIONS, parse
-import contextlib
 
 T = np.linspace(0.0, 2.0 * math.pi, 41)
 
@@ -155,8 +154,13 @@ _ALPHABET = 'tsincoexplgqrab0123456789.+-*/^()e, _$[]\'"'
 @settings(max_examples=300, deadline=None)
 @given(st.text(alphabet=_ALPHABET, max_size=30))
 def test_random_strings_raise_only_the_parser_error(text: str) -> None:
-    with contextlib.suppress(ExpressionError):
-        compile_expression(text)
+    # Any other exception type fails the test; the parser's own error must say something.
+    try:
+        compiled = compile_expression(text)
+    except ExpressionError as exc:
+        assert str(exc).strip()
+    else:
+        assert compiled is not None
 
 
 def test_parse_keeps_spans() -> None:

@@ -17,7 +17,8 @@ import sys
 __all__ = ['COMMAND_MODULES', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitplan --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ('systems', 'inspect', 'gaits', 'simulate', 'plot', 'figures')
+COMMAND_MODULES: tuple[str, ...] = ('systems', 'inspect', 'gaits', 'simulate', 'plot', 'figures',
+                                    'cache')
 
 #: Options whose value may start with '-' (a negative number), e.g. ``--at -0.5,1``.
 _VALUE_OPTIONS = ('--at', '--expr', '--offset', '--phase')

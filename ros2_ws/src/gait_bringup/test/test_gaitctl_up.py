@@ -27,6 +27,16 @@ def test_real_robot_gets_the_serial_bridge_and_the_port_override():
     assert mocked[2][0] == 'mock_bridge' and 'port:=/dev/ttyUSB3' not in mocked[2][1]
 
 
+def test_record_adds_a_recorder_with_the_output_and_the_robot_file(tmp_path):
+    out = str(tmp_path / 'bag')
+    commands = suite_commands('sim_trikke', mock=True, record=out)
+    assert _names(commands)[-1] == ('recorder', 'recorder_node')
+    argv = commands[-1][1]
+    assert f'output:={out}' in argv
+    assert any(a.startswith('robot_config:=') and a.endswith('sim_trikke.yaml') for a in argv)
+    assert 'recorder' not in dict(suite_commands('sim_trikke', mock=True))
+
+
 def test_unknown_robot_is_refused_with_the_known_ones():
     with pytest.raises(GaitctlError, match='sim_trikke'):
         suite_commands('nope', mock=True)

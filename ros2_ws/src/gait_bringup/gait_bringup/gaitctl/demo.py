@@ -2,11 +2,11 @@
 ``gaitctl demo``: the suite's main job, end to end on the mock robots (the README's demo).
 
 For each robot: start the suite with the mock bridge (``gaitctl up ROBOT --mock``), record
-every suite topic (``gaitctl record``), request a gait through the ExecuteGait action
-(``gaitctl execute``), stop, analyse the bag (``gaitctl analyze``) and print the predicted vs
-simulated net motion per cycle. Every step is a real ``gaitctl`` process, as a user would run
-it; the demo exits 0 only if every step worked and the prediction and the digital twin agree
-within the tolerance, and it leaves no process behind.
+every suite topic while requesting a gait through the ExecuteGait action (``gaitctl execute
+--record``), stop, analyse the bag (``gaitctl analyze``) and print the predicted vs simulated
+net motion per cycle. Every step is a real ``gaitctl`` process, as a user would run it; the
+demo exits 0 only if every step worked and the prediction and the digital twin agree within the
+tolerance, and it leaves no process behind.
 """
 
 from __future__ import annotations
@@ -142,16 +142,11 @@ def run_one(run: DemoRun, out: Path, tolerance: float) -> dict[str, Any]:
         _wait_for_suite(run.robot, up, out / 'suite.log')
         plan = json.loads(_run(['plan', run.robot, run.gait, '--cycles', str(run.cycles),
                                 '--json'], 'planning', 120).stdout)
-        # The recorder stores the planner's latched ~/prediction (cycles, period, approach and
-        # each cycle's predicted displacement) in the bag, so the bag explains itself.
-        with _background([*_gaitctl(), 'record', '-o', str(bag)], out / 'record.log') as rec:
-            time.sleep(2.0)  # let the recorder discover and subscribe to the suite's topics
-            if rec.poll() is not None:
-                raise DemoError(f'gaitctl record exited early: '
-                                f'{(out / "record.log").read_text(errors="replace")[-400:]}')
-            result = json.loads(_run(['execute', run.robot, run.gait, '--cycles',
-                                      str(run.cycles), '--json'], 'execution', 600).stdout)
-            time.sleep(1.0)  # the last odometry and state messages
+        # execute --record runs a recorder_node for the execution; it stores the planner's
+        # latched ~/prediction (cycles, period, approach and each cycle's predicted
+        # displacement) in the bag, so the bag explains itself.
+        result = json.loads(_run(['execute', run.robot, run.gait, '--cycles', str(run.cycles),
+                                  '--record', str(bag), '--json'], 'execution', 600).stdout)
         if not result.get('success'):
             raise DemoError(f'execution failed: {result.get("message")}')
     analysis_dir = out / 'analysis'

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import signal
+import subprocess
 import sys
 import time
 from typing import Any
@@ -10,7 +12,10 @@ from typing import Any
 from gait_bringup.gaitctl._ros import GaitctlError, message_to_dict, print_json, ros_node
 from gait_bringup.gaitctl.plan import add_request_arguments, fill_request
 
-__all__ = ['execute', 'progress_bar', 'register']
+__all__ = ['RECORDER_DISCOVERY', 'execute', 'progress_bar', 'register']
+
+#: Seconds the recorder gets to discover and subscribe to the topics before the goal.
+RECORDER_DISCOVERY = 2.0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -21,6 +26,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     'cancels the goal (the robot holds).')
     add_request_arguments(parser)
     parser.add_argument('--json', action='store_true', help='print the result as JSON')
+    parser.add_argument('--record', default='', metavar='DIR',
+                        help='record the suite topics into a rosbag2 bag at DIR for the '
+                             'duration of the execution')
     parser.set_defaults(func=execute, timeout=600.0)
 
 
@@ -36,6 +44,47 @@ def _pose(coords: list[str], values: Any) -> str:
 
 
 def execute(args: argparse.Namespace) -> int:
+    """Run the goal (recording it when ``--record DIR`` is given); return the exit code."""
+    if not args.record:
+        return _execute(args)
+    from gait_bringup.gaitctl.up import recorder_command
+
+    try:
+        argv = recorder_command(args.record)
+    except GaitctlError as exc:
+        print(f'gaitctl execute: {exc}', file=sys.stderr)
+        return 1
+    recorder = subprocess.Popen([sys.executable, *argv], stdin=subprocess.DEVNULL)
+    try:
+        time.sleep(RECORDER_DISCOVERY)  # let it find and subscribe to the suite's topics
+        code = _execute(args)
+        time.sleep(0.5)  # the last odometry and executor state
+    finally:
+        recorder.send_signal(signal.SIGINT)  # finishes the bag (metadata, last split)
+        finished = _wait(recorder, 15.0)
+    if not finished:
+        print('gaitctl execute: the recorder did not finish; run gaitctl bag recover '
+              f'{args.record}', file=sys.stderr)
+        return 1
+    if recorder.returncode != 0:
+        print(f'gaitctl execute: the recorder failed (exit {recorder.returncode})',
+              file=sys.stderr)
+        return 1
+    return code
+
+
+def _wait(proc: subprocess.Popen[bytes], timeout: float) -> bool:
+    """Wait for ``proc``; kill it and return False when it does not end in time."""
+    try:
+        proc.wait(timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return False
+    return True
+
+
+def _execute(args: argparse.Namespace) -> int:
     """Send the goal, print feedback as a progress bar, print the result."""
     from gait_interfaces.action import ExecuteGait
     from rclpy.action import ActionClient

@@ -21,7 +21,7 @@ from typing import Any
 from gait_bringup.gaitctl._ros import find_executable, GaitctlError
 from gait_bringup.robot_config import load_robot, RobotConfigError
 
-__all__ = ['register', 'suite_commands', 'up']
+__all__ = ['recorder_command', 'register', 'suite_commands', 'up']
 
 _PR_SET_PDEATHSIG = 1
 
@@ -39,11 +39,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument('--lag', type=float, default=0.0,
                         help='mock bridge actuator lag in seconds (0 = ideal)')
     parser.add_argument('--rate', type=float, default=100.0, help='executor rate in Hz')
+    parser.add_argument('--record', default='', metavar='DIR',
+                        help='also record the suite topics into a rosbag2 bag at DIR '
+                             '(recorder_node; the bag is finished when the suite stops)')
     parser.set_defaults(func=up)
 
 
 def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
-                   rate: float = 100.0) -> list[tuple[str, list[str]]]:
+                   rate: float = 100.0, record: str = '') -> list[tuple[str, list[str]]]:
     """
     Return (name, argv) of the suite's processes for a robot.
 
@@ -72,7 +75,17 @@ def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
         if port:
             argv += ['-p', f'port:={port}']
         commands.append(('servo_bridge', argv))
+    if record:
+        commands.append(('recorder', recorder_command(record, config.path)))
     return commands
+
+
+def recorder_command(output: str, robot_config: Any = None) -> list[str]:
+    """Return the argv of a recorder_node writing the suite topics to ``output``."""
+    from gait_executor.recorder import recorder_argv
+
+    exe = find_executable('gait_executor', 'recorder_node')
+    return [str(exe), *recorder_argv(output, robot_config=robot_config)]
 
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child
@@ -98,7 +111,7 @@ def up(args: argparse.Namespace) -> int:
     """Start the processes and wait; return 0 after a clean stop, 1 if a process failed."""
     try:
         commands = suite_commands(args.robot, mock=args.mock, port=args.port, lag=args.lag,
-                                  rate=args.rate)
+                                  rate=args.rate, record=args.record)
     except GaitctlError as exc:
         print(f'gaitctl up: {exc}', file=sys.stderr)
         return 1

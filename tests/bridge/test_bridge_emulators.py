@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import math
 
+from gait_bringup.robot_config import robot_path
 import pytest
-
 from servo_bridge.emulators import MaestroEmulator, RoboclawEmulator, Ssc32Emulator
+import yaml
 
 pytestmark = pytest.mark.ros
 
@@ -36,9 +37,16 @@ def test_commands_reach_the_emulator_and_read_back(protocol, tmp_path, ros_proce
                                                    wait_until):
     robot, make, angles, resolution = CASES[protocol]
     link = tmp_path / f'{protocol}-port'
+    # The robot's own file, with a reply timeout generous enough that a loaded 2-core CI
+    # machine cannot turn a late (but correct) reply into a protocol error: this test is
+    # about a clean link, the fault tests cover slow and corrupted replies.
+    config = yaml.safe_load(robot_path(robot).read_text())
+    config['hardware']['reply_timeout'] = 1.0
+    robot_file = tmp_path / f'{robot}.yaml'
+    robot_file.write_text(yaml.safe_dump(config))
     with make(link) as emu:
         bridge = ros_process('servo_bridge', 'servo_bridge_node', '--ros-args',
-                             '-p', f'robot:={robot}', '-p', f'port:={link}')
+                             '-p', f'robot:={robot_file}', '-p', f'port:={link}')
         wait_until(lambda: probe.last_diag().get('link') == 'up'
                    and probe.last_diag().get('lifecycle') == 'active', 20,
                    what='bridge active with link up')

@@ -116,14 +116,20 @@ def _trajectory_table(traj):
 def _check_tracking(probe, traj, tol):
     t0, t, q = _trajectory_table(traj)
     names = list(traj.joint_names)
-    errors = []
+    errors, stamps = [], []
     for js in list(probe.joints):
         stamp = _sec(js.header.stamp) - t0
         if t[0] <= stamp <= t[-1]:
             pos = dict(zip(js.name, js.position, strict=True))
             errors.append(max(abs(pos[n] - np.interp(stamp, t, q[:, j]))
                               for j, n in enumerate(names)))
-    assert len(errors) > 0.5 * 100 * (t[-1] - t[0]), 'too few /joint_states samples'
+            stamps.append(stamp)
+    # The samples must cover the whole trajectory densely enough to see the tracking (at
+    # least 10 per second, no hole over 0.5 s). The executor's rate itself is measured in
+    # benchmarks/bench_nodes.py: on a loaded 2-core machine it skips ticks by design.
+    edges = np.concatenate([[t[0]], np.sort(stamps), [t[-1]]])
+    assert len(errors) > 10 * (t[-1] - t[0]), 'too few /joint_states samples'
+    assert np.max(np.diff(edges)) < 0.5, 'a hole in the /joint_states samples'
     assert max(errors) < tol
     return max(errors)
 

@@ -125,11 +125,12 @@ def _check_tracking(probe, traj, tol):
                               for j, n in enumerate(names)))
             stamps.append(stamp)
     # The samples must cover the whole trajectory densely enough to see the tracking (at
-    # least 10 per second, no hole over 0.5 s). The executor's rate itself is measured in
-    # benchmarks/bench_nodes.py: on a loaded 2-core machine it skips ticks by design.
+    # least 10 per second, no hole over 1 s). The executor's rate itself is measured in
+    # benchmarks/bench_nodes.py: on a loaded 2-core machine it skips ticks by design, and a
+    # fresh CI machine has been seen to stall a process for 0.55 s.
     edges = np.concatenate([[t[0]], np.sort(stamps), [t[-1]]])
     assert len(errors) > 10 * (t[-1] - t[0]), 'too few /joint_states samples'
-    assert np.max(np.diff(edges)) < 0.5, 'a hole in the /joint_states samples'
+    assert np.max(np.diff(edges)) < 1.0, 'a hole in the /joint_states samples'
     assert max(errors) < tol
     return max(errors)
 
@@ -173,7 +174,9 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_hold
                    what='holding')
         time.sleep(0.3)
         n = len(probe.joints)
-        time.sleep(0.5)
+        # Holding: the joints keep being reported, all at the same position (a window long
+        # enough to ride out a stalled process on a loaded machine).
+        wait_until(lambda: len(probe.joints) - n > 20, 10, what='joint states while holding')
         held = probe.joints[n:]
         assert len(held) > 20
         first = np.array(held[0].position)

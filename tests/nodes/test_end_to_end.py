@@ -186,7 +186,8 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_hold
         assert suite.alive()
     finally:
         probe.close()
-    suite.stop()
+    # gaitctl up itself gives its nodes SIGINT 5 s, then SIGTERM 3 s: wait for all of it.
+    suite.stop(timeout=20.0)
     assert suite.popen.returncode == 0, suite.output()
     assert 'gaitctl up: stopped.' in suite.output()
 
@@ -213,5 +214,6 @@ def test_lego_pivoting_snake_with_the_mock_matches_prediction(spawn, ros_domain_
         assert result.measured_net_displacement[0] == pytest.approx(measured[0], abs=2e-3)
     finally:
         probe.close()
-    suite.stop()
+    # gaitctl up itself gives its nodes SIGINT 5 s, then SIGTERM 3 s: wait for all of it.
+    suite.stop(timeout=20.0)
     assert suite.popen.returncode == 0, suite.output()

@@ -180,13 +180,11 @@ class PlannerNode(Node):
         self.prediction_pub.publish(response.prediction)
         return response
 
-    def publish_plan(self, plan: planning.Plan) -> JointTrajectory:
-        """Publish a plan on ~/joint_trajectory (stamp 0 = start now) and ~/predicted_path."""
-        traj = trajectory_msg(plan)
+    def publish_plan(self, plan: planning.Plan, traj: JointTrajectory) -> None:
+        """Publish ``traj`` on ~/joint_trajectory, and the ~/predicted_path and ~/prediction."""
         self.trajectory_pub.publish(traj)
         self.path_pub.publish(path_msg(plan, self.get_clock().now().to_msg()))
         self.prediction_pub.publish(prediction_msg(plan))
-        return traj
 
 
 def main(args: list[str] | None = None) -> None:

@@ -21,8 +21,7 @@ from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_planner.lie import group_by_name
-from gait_planner.planner_node_msgs import (
-    path_msg, prediction_msg, request_from_msg, trajectory_msg)
+from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -193,9 +192,7 @@ class ExecuteGaitServer:
         traj.header.frame_id = trajectory_id
         before = self.state()
         rejected_before = before.rejected if before is not None else 0
-        self.node.trajectory_pub.publish(traj)
-        self.node.path_pub.publish(path_msg(plan, self.node.get_clock().now().to_msg()))
-        self.node.prediction_pub.publish(prediction_msg(plan))
+        self.node.publish_plan(plan, traj)
         self.node.get_logger().info(f'execute_gait {trajectory_id}: {plan.message}')
         # The executor takes it (or says why not).
         deadline = time.monotonic() + ACCEPT_TIMEOUT

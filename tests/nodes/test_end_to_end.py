@@ -7,6 +7,7 @@ predicted net displacement, compared with the test's own relative pose from /odo
 trajectory's start and end stamps (within 2 % with zero actuator lag).
 """
 
+from itertools import pairwise
 import math
 import shutil
 import threading
@@ -38,10 +39,12 @@ class Probe:
 
         self.node = rclpy.create_node('e2e_probe', context=context)
         self.odom, self.joints, self.trajectories, self.states = [], [], [], []
+        self.commands = []
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription(Odometry, '/odom', self.odom.append, 200)
         self.node.create_subscription(JointState, '/joint_states', self.joints.append, 200)
+        self.node.create_subscription(JointState, '/joint_commands', self.commands.append, 200)
         self.node.create_subscription(JointTrajectory, '/gait_planner/joint_trajectory',
                                       self.trajectories.append, latched)
         self.node.create_subscription(ExecutorState, '/gait_executor/state',
@@ -114,24 +117,39 @@ def _trajectory_table(traj):
 
 
 def _check_tracking(probe, traj, tol):
+    """
+    Assert that /joint_states follows the trajectory within ``tol`` where it was commanded.
+
+    A joint state stamped inside a gap of over 0.1 s between the executor's stamped
+    /joint_commands (the executor process stalled on a loaded machine, so the mock held the
+    joints as the robot would) measures the executor's timing, not the tracking: it is left
+    out, and such gaps may cover at most a fifth of the trajectory. The executor's rate itself
+    is measured in benchmarks/bench_nodes.py.
+    """
     t0, t, q = _trajectory_table(traj)
     names = list(traj.joint_names)
+    cmd = np.sort([_sec(c.header.stamp) - t0 for c in list(probe.commands)])
+    cmd = cmd[(cmd >= t[0] - 0.1) & (cmd <= t[-1] + 0.1)]
+    assert cmd.size > 10 * (t[-1] - t[0]), 'too few /joint_commands'
+    gaps = [(a, b) for a, b in pairwise(cmd) if b - a > 0.1]
     errors, stamps = [], []
     for js in list(probe.joints):
         stamp = _sec(js.header.stamp) - t0
-        if t[0] <= stamp <= t[-1]:
+        if t[0] <= stamp <= t[-1] and not any(a < stamp < b for a, b in gaps):
             pos = dict(zip(js.name, js.position, strict=True))
             errors.append(max(abs(pos[n] - np.interp(stamp, t, q[:, j]))
                               for j, n in enumerate(names)))
             stamps.append(stamp)
-    # The samples must cover the whole trajectory densely enough to see the tracking (at
-    # least 10 per second, no hole over 1 s). The executor's rate itself is measured in
-    # benchmarks/bench_nodes.py: on a loaded 2-core machine it skips ticks by design, and a
-    # fresh CI machine has been seen to stall a process for 0.55 s.
+    assert sum(b - a for a, b in gaps) < 0.2 * (t[-1] - t[0]), \
+        f'the executor stalled too long: command gaps {gaps}'
+    # The samples must cover the trajectory densely enough to see the tracking: at least 10
+    # per second, no hole over 1 s besides the command gaps.
     edges = np.concatenate([[t[0]], np.sort(stamps), [t[-1]]])
-    assert len(errors) > 10 * (t[-1] - t[0]), 'too few /joint_states samples'
-    assert np.max(np.diff(edges)) < 1.0, 'a hole in the /joint_states samples'
-    assert max(errors) < tol
+    holes = np.diff(edges) - [sum(max(0.0, min(b, hi) - max(a, lo)) for a, b in gaps)
+                              for lo, hi in pairwise(edges)]
+    assert len(errors) > 8 * (t[-1] - t[0]), 'too few /joint_states samples'
+    assert np.max(holes) < 1.0, 'a hole in the /joint_states samples'
+    assert max(errors) < tol, f'tracking error {max(errors):.4f} (gaps {gaps})'
     return max(errors)
 
 

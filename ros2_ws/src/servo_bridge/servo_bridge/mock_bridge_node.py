@@ -98,6 +98,7 @@ class MockBridgeNode(Node):
         self.fiber_coordinates = tuple(model.fiber_coordinates)
         self._lock = threading.Lock()
         self._last_command_wall = -math.inf
+        self._last_idle_wall = -math.inf
         self._warned = False
         self.joint_pub = self.create_publisher(JointState, '/joint_states', _DEPTH)
         self.odom_pub = self.create_publisher(Odometry, '/odom', _DEPTH)
@@ -146,8 +147,13 @@ class MockBridgeNode(Node):
     def idle_callback(self) -> None:
         """Advance the twin (coasting) and publish when no commands arrive."""
         now = self._now()
-        # Only when the commands have stopped (not a DDS hiccup): the twin cannot go back in
-        # time for a late command once it has advanced on its own.
+        last, self._last_idle_wall = self._last_idle_wall, now
+        if now - last > 3.0 * self._idle_period:
+            # This process was stalled (a loaded machine): commands may be queued behind this
+            # tick. Let them in first rather than publish a hold the robot never made.
+            return
+        # Only when the commands have stopped (not a DDS hiccup). A late command stamped
+        # inside a stretch the twin advanced on its own still replays it (twin.REVISION_WINDOW).
         if now - self._last_command_wall < max(IDLE_AFTER, 2.0 * self._idle_period):
             return
         with self._lock:

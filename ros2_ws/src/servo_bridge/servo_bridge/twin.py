@@ -15,6 +15,12 @@ Pure Python (no ROS). Joint commands (position and velocity, stamped) drive simu
   the group (``g <- g exp(h xi)``) with the midpoint rule on ``substep``-second steps. A
   system with momentum keeps coasting with ``xi = Gamma_bar(r) rho`` after the joints stop,
   as the physical robot would without friction.
+- motion the twin makes on its own (``advance``: no command has arrived for a while) is
+  provisional: a command that arrives late, stamped inside that stretch and at most
+  ``REVISION_WINDOW`` seconds after the previous command, rewinds the twin to the previous
+  command and replays the stretch with it (counted in ``revisions``), so a stalled mock
+  process does not turn the commands queued meanwhile into a hold. A command stamped before
+  the previous one is out of order and is dropped (counted in ``stale_commands``).
 
 The model is any object with the CompiledModel contract: ``group``, ``l``, ``k``,
 ``has_momentum``, ``A(r)``, ``Gamma_bar(r)``, ``Sigma(r)`` (vectorised over trailing axes).
@@ -29,7 +35,11 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ['DigitalTwin', 'JointMap', 'TwinError', 'TwinState']
+__all__ = ['REVISION_WINDOW', 'DigitalTwin', 'JointMap', 'TwinError', 'TwinState']
+
+#: A late command stamped at most this many seconds after the previous command revises the
+#: motion the twin made on its own since (see the module docstring).
+REVISION_WINDOW = 2.0
 
 
 class TwinError(ValueError):
@@ -115,6 +125,11 @@ class DigitalTwin:
         self._p = int(model.l - model.k) if model.has_momentum else 0
         self._rho = np.zeros(self._p)
         self._xi = np.zeros(int(model.l))
+        #: The state just after the last command was taken (the point a late command rewinds
+        #: to), and the number of out-of-order commands dropped.
+        self._mark: tuple[Any, ...] | None = None
+        self.stale_commands = 0
+        self.revisions = 0
 
     # --- queries ------------------------------------------------------------------------
     def state(self) -> TwinState:
@@ -153,9 +168,20 @@ class DigitalTwin:
             if self.lag == 0.0:
                 self._y = np.clip(p, self._pmin, self._pmax)
                 self._ydot = np.clip(v, -self._vmax, self._vmax)
+        elif time < self._time and self._mark is not None and \
+                0.0 < time - self._mark[0] <= REVISION_WINDOW:
+            # Late: the twin advanced on its own past the stamp of a command that continues
+            # the stream. Rewind to the previous command and replay with this one.
+            self._restore(self._mark)
+            self.revisions += 1
+            self._advance(float(time), p, v)
+        elif self._mark is not None and time < self._mark[0]:
+            self.stale_commands += 1  # older than the command already taken
+            return self.state()
         elif time > self._time:
             self._advance(float(time), p, v)
         self._cmd = (float(time), p, v)
+        self._mark = self._snapshot()
         return self.state()
 
     def advance(self, time: float) -> TwinState:
@@ -166,6 +192,16 @@ class DigitalTwin:
             hold = self._y.copy() if self._cmd is None else self._cmd[1].copy()
             self._advance(float(time), hold, np.zeros_like(hold), extrapolate=True)
         return self.state()
+
+    # --- provisional motion -------------------------------------------------------------
+    def _snapshot(self) -> tuple[Any, ...]:
+        return (self._time, self._y.copy(), self._ydot.copy(), self._G.copy(),
+                self._pose.copy(), self._rho.copy(), self._xi.copy(), self._cmd)
+
+    def _restore(self, mark: tuple[Any, ...]) -> None:
+        (self._time, y, ydot, G, pose, rho, xi, self._cmd) = mark
+        self._y, self._ydot, self._G = y.copy(), ydot.copy(), G.copy()
+        self._pose, self._rho, self._xi = pose.copy(), rho.copy(), xi.copy()
 
     # --- integration --------------------------------------------------------------------
     def _command_signal(self, t: np.ndarray, end: float, p1: np.ndarray, v1: np.ndarray,

@@ -159,3 +159,62 @@ def test_twin_matches_the_full_dynamics_on_the_ch8_robot():
     scale = 1.0 + float(np.max(np.abs(full.net)))
     # Without the residual term the error is about 1e-3 (0.6 % of theta over 3 cycles).
     assert float(np.max(np.abs(pose - full.net))) < 1e-6 * scale
+
+
+def _momentum_twin():
+    return DigitalTwin(MomentumModel(), JointMap.identity(['a', 'b']), substep=0.0005)
+
+
+def test_late_commands_after_an_idle_advance_replay_the_stretch():
+    # A stalled mock: the twin advanced on its own (holding) while commands were queued;
+    # when they arrive the stretch is replayed, as if the twin had never idled.
+    w = 2.0
+
+    def f(t):
+        return math.sin(w * t)
+
+    def df(t):
+        return w * math.cos(w * t)
+
+    reference, stalled = _momentum_twin(), _momentum_twin()
+    ts = np.linspace(0.0, 2.0, 201)
+    for t in ts:
+        reference.command(float(t), [f(t), 0.0], [df(t), 0.0])
+    for t in ts[ts <= 1.0]:
+        stalled.command(float(t), [f(t), 0.0], [df(t), 0.0])
+    held = stalled.advance(1.6)
+    assert held.joint_positions[0] == pytest.approx(f(1.0))  # the hold, provisionally
+    for t in ts[ts > 1.0]:
+        stalled.command(float(t), [f(t), 0.0], [df(t), 0.0])
+    a, b = reference.state(), stalled.state()
+    assert stalled.revisions == 1 and stalled.stale_commands == 0
+    assert b.time == a.time
+    np.testing.assert_allclose(b.pose, a.pose, atol=1e-12)
+    np.testing.assert_allclose(b.rho, a.rho, atol=1e-12)
+    np.testing.assert_allclose(b.joint_positions, a.joint_positions, atol=1e-12)
+
+
+def test_a_command_older_than_the_last_one_is_dropped():
+    twin = _momentum_twin()
+    twin.command(0.0, [0.0, 0.0])
+    before = twin.command(0.5, [0.5, 0.0], [1.0, 0.0])
+    after = twin.command(0.4, [9.0, 0.0])
+    assert twin.stale_commands == 1
+    assert after.time == before.time
+    np.testing.assert_array_equal(after.joint_positions, before.joint_positions)
+    # The stream goes on from the command taken at 0.5 s, not from the dropped one.
+    assert twin.command(0.6, [0.6, 0.0], [1.0, 0.0]).joint_positions[0] == pytest.approx(0.6)
+
+
+def test_a_long_idle_is_not_rewritten_by_a_command_from_the_next_stream():
+    # Commands stopped, the twin held for 10 s (past REVISION_WINDOW); a new stream whose
+    # first stamp is a moment before the twin's clock does not rewind the hold.
+    twin = DigitalTwin(TurnModel(1.0), JointMap.identity(['a', 'b']))
+    twin.command(0.0, [0.0, 0.0])
+    twin.command(1.0, [1.0, 0.0], [0.0, 0.0])
+    held = twin.advance(11.0)
+    state = twin.command(10.999, [1.0, 0.0], [0.0, 0.0])
+    assert twin.revisions == 0
+    assert state.time == held.time
+    np.testing.assert_allclose(state.pose, held.pose, atol=1e-12)
+    assert twin.command(11.5, [1.5, 0.0], [1.0, 0.0]).pose[2] == pytest.approx(-1.5, abs=1e-4)

@@ -25,6 +25,7 @@ is the singular set): nothing is divided through where the reduction is invalid.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import functools
 import itertools
 
 import numpy as np
@@ -127,8 +128,13 @@ class ReducedModel:
         Return ``(H, A_den**2)`` with the height functions ``F = H / A_den**2`` (eq. 6.6).
 
         Column c of H is the pair ``(j, k) = base_pairs(m)[c]``:
-        ``F^i_jk = dA^i_k/dr_j - dA^i_j/dr_k``.
+        ``F^i_jk = dA^i_k/dr_j - dA^i_j/dr_k``. Derived once per model (the trigonometric
+        tidying takes about a second for the kinematic snake).
         """
+        return self._height_parts
+
+    @functools.cached_property
+    def _height_parts(self) -> tuple[sp.Matrix, sp.Expr]:
         N, d = self.A_num, self.A_den
         r = self.base
         dd = [sp.diff(d, ri) for ri in r]

@@ -18,7 +18,8 @@ from gait_executor.bag import BagReader, load_metadata
 from gait_executor.bag.mcap import scan_file
 import pytest
 
-pytestmark = pytest.mark.ros
+# Timing-sensitive: these run one at a time on one worker (see conftest.py).
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group('realtime')]
 ROOT = Path(__file__).resolve().parents[2]
 
 

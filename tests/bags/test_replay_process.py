@@ -22,7 +22,8 @@ from gait_executor.bag import BagWriter, default_message, suite_typestore
 import numpy as np
 import pytest
 
-pytestmark = pytest.mark.ros
+# Timing-sensitive: these run one at a time on one worker (see conftest.py).
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group('realtime')]
 ROOT = Path(__file__).resolve().parents[2]
 GAITCTL = ROOT / 'ros2_ws' / 'install' / 'gait_bringup' / 'lib' / 'gait_bringup' / 'gaitctl'
 T0 = 1_700_000_000_000_000_000

@@ -16,7 +16,8 @@ import pytest
 from servo_bridge.emulators import MaestroEmulator, RoboclawEmulator, Ssc32Emulator
 import yaml
 
-pytestmark = pytest.mark.ros
+# Timing-sensitive: these run one at a time on one worker (see conftest.py).
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group('realtime')]
 
 CASES = {
     # robot, emulator factory, joint angle of the emulator's state, read-back resolution

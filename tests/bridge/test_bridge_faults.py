@@ -13,7 +13,8 @@ import pytest
 from servo_bridge.emulators import MaestroEmulator
 from servo_bridge.protocols import maestro as mp
 
-pytestmark = pytest.mark.ros
+# Timing-sensitive: these run one at a time on one worker (see conftest.py).
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group('realtime')]
 
 ROBOT = 'lego_pivoting_snake'
 COMMAND_TIMEOUT = 0.25   # hardware.command_timeout of the robot file

@@ -23,7 +23,8 @@ import yaml
 
 from servo_bridge.emulators import MaestroEmulator, RoboclawEmulator, Ssc32Emulator
 
-pytestmark = pytest.mark.ros
+# Timing-sensitive: these run one at a time on one worker (see conftest.py).
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group('realtime')]
 
 ROBOTS = Path(__file__).resolve().parents[2] / 'ros2_ws' / 'src' / 'gait_bringup' / 'config' / \
     'robots'

@@ -16,7 +16,8 @@ import time
 import numpy as np
 import pytest
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+# Timing-sensitive: these run one at a time on one worker (see conftest.py).
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.xdist_group('realtime')]
 
 
 def _sec(stamp):

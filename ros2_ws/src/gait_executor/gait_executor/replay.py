@@ -17,6 +17,7 @@ import threading
 import time
 from typing import Any
 
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.interfaces import Qos, QosDurability, QosReliability
@@ -212,7 +213,22 @@ class Player:
             loops += 1
             if not settings.loop:
                 break
+        self.drain()
         return self._stats(published, loops, lateness)
+
+    def drain(self, timeout: float = 2.0) -> bool:
+        """
+        Wait until the reliable subscribers have acknowledged every message (up to ``timeout``).
+
+        A replay that ends and destroys its publishers at once can otherwise take its last
+        messages with it before a loaded subscriber has taken them. Returns False on timeout.
+        """
+        deadline = time.monotonic() + timeout
+        ok = True
+        for publisher in self.publishers.values():
+            left = max(0.0, deadline - time.monotonic())
+            ok = publisher.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and ok
+        return ok
 
     def _stats(self, published: int, loops: int, lateness: list[int]) -> ReplayStats:
         if lateness:

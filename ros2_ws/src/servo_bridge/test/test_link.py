@@ -15,6 +15,9 @@ from servo_bridge.mapping import JointLimit, MotionLimiter
 from servo_bridge.protocols import maestro as mp
 from servo_bridge.transport import ControllerLink, SerialTransport
 
+# Timing-sensitive (reply timeouts, watchdogs): one at a time on one pytest-xdist worker.
+pytestmark = pytest.mark.xdist_group('realtime')
+
 ROBOTS = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
 
 

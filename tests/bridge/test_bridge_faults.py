@@ -100,3 +100,34 @@ def test_vanishing_port_and_corrupted_replies(tmp_path, ros_process, probe, wait
         probe.stream(0.5, lambda t: [0.3, -0.1])
         wait_until(lambda: probe.last_diag().get('message') == 'link up', 3, what='healthy')
         assert bridge.alive()
+
+
+def test_sigterm_while_streaming_holds_the_servos_and_exits_cleanly(tmp_path, ros_process,
+                                                                   probe, wait_until):
+    import signal
+    import threading
+
+    with MaestroEmulator(link=tmp_path / 'maestro-port') as emu:
+        bridge = _start(ros_process, probe, wait_until, emu)
+        streaming = threading.Thread(
+            target=probe.stream, args=(1.5, lambda t: [0.5 * math.sin(2 * math.pi * t), 0.3]),
+            daemon=True)
+        streaming.start()
+        time.sleep(0.8)
+        sent = time.monotonic()
+        bridge.signal(signal.SIGTERM)
+        wait_until(lambda: not bridge.alive(), 10, what='the bridge to exit on SIGTERM')
+        streaming.join(5.0)
+        assert bridge.popen.returncode == 0, bridge.output()
+        frames = _target_frames(emu)
+        t_hold, held = frames[-1]
+        # The last frame is the hold, written after the SIGTERM: the targets become the
+        # measured positions (one read-back old at most), and the servos stay there.
+        assert t_hold > sent
+        time.sleep(0.3)
+        assert _target_frames(emu)[-1][0] == t_hold
+        assert [s.target for s in emu.servos[:2]] == list(held)
+        position = [s.position for s in emu.servos[:2]]
+        # 0.5 rad * 2 pi rad/s over one read-back period (1 / READBACK_HZ), in quarter-us.
+        bound = 4 * 636.62 * 0.5 * 2 * math.pi / READBACK_HZ
+        assert max(abs(h - p) for h, p in zip(held, position, strict=True)) < bound

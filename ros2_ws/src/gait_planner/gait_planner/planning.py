@@ -30,7 +30,6 @@ from gait_planner.planning_select import (choose_direction, core_module, known_r
 __all__ = [
     'MAX_AMPLITUDE_SCALE',
     'MAX_KNOTS',
-    'MAX_PERIOD',
     'GaitListing',
     'GaitSummary',
     'Plan',
@@ -45,8 +44,8 @@ __all__ = [
     'warm_up',
 ]
 
-#: Bounds of a request: seconds per cycle, amplitude scale, knots of one trajectory.
-MAX_PERIOD = 600.0
+#: Bounds of a request: amplitude scale, knots of one trajectory. The period's are the gaits'
+#: (MIN_PERIOD, MAX_PERIOD); a system without a robot file has no velocity limit to bound it.
 MAX_AMPLITUDE_SCALE = 10.0
 MAX_KNOTS = 200_000
 #: Largest spacing (s) of the prediction grid.
@@ -139,9 +138,11 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     target = resolve(request.robot, request.system, overrides)
     period_req = _number(request.period, 'period')
     scale = _number(request.amplitude_scale, 'amplitude_scale') or 1.0
-    if not 0.0 <= period_req <= MAX_PERIOD:
-        raise PlanError(f'period: must be in (0, {MAX_PERIOD:g}] seconds (0 = the default), '
-                        f'got {period_req!r}.')
+    from gait_planner.gaits.base import MAX_PERIOD, MIN_PERIOD  # the gaits' own bounds
+
+    if not (period_req == 0.0 or MIN_PERIOD <= period_req <= MAX_PERIOD):
+        raise PlanError(f'period: must be in [{MIN_PERIOD:g}, {MAX_PERIOD:g}] seconds (0 = the '
+                        f'default), got {period_req!r}.')
     if not 0.0 < scale <= MAX_AMPLITUDE_SCALE:
         raise PlanError(f'amplitude_scale: must be in (0, {MAX_AMPLITUDE_SCALE:g}] (0 = 1.0), '
                         f'got {scale!r}.')

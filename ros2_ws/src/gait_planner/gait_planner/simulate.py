@@ -29,7 +29,7 @@ import numpy as np
 
 from gait_planner.errors import GaitError
 from gait_planner.evaluation import classify
-from gait_planner.gaits.base import Gait
+from gait_planner.gaits.base import check_period, Gait
 
 __all__ = [
     'MAX_CYCLES',
@@ -343,10 +343,7 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
     if method not in ('reduced', 'full'):
         raise GaitError(f"method must be 'reduced' or 'full', got {method!r}.")
     if period is not None:
-        p = float(period)
-        if not math.isfinite(p) or p <= 0:
-            raise GaitError(f'period must be a positive number of seconds, got {period!r}.')
-        gait = gait.with_(period=p)
+        gait = gait.with_(period=check_period(period))
     if gait.base_dim != int(model.m):
         raise GaitError(f'gait {gait.name!r} has {gait.base_dim} base variables but '
                         f'{model.system_id} has {model.m} ({", ".join(model.base_coordinates)}).')

@@ -44,8 +44,9 @@ def test_period_phase_scale_offset() -> None:
     np.testing.assert_allclose(g.r(t)[1], 3 * np.cos(s) - 0.2, atol=1e-12)
     np.testing.assert_allclose(g.r_dot(t)[0], 3 * np.pi * np.cos(s), atol=1e-12)
     np.testing.assert_allclose(g.r_ddot(t)[1], -3 * np.pi ** 2 * np.cos(s), atol=1e-11)
-    with pytest.raises(GaitError, match='period must be a positive'):
-        base.with_(period=0.0)
+    for bad in (0.0, 1e-300, 601.0, float('nan')):
+        with pytest.raises(GaitError, match=r'period must be in \[0.01, 600\] seconds'):
+            base.with_(period=bad)
     with pytest.raises(GaitError, match='offset must have 2 entries'):
         base.with_(offset=(1.0,))
 

@@ -105,7 +105,9 @@ def test_prediction_per_cycle_matches_the_core_simulation():
     ({'robot': 'sim_trikke'}, r'exactly one of'),
     ({'robot': 'sim_trikke', 'gait': 'phi1', 'cycles': 0}, r'cycles: must be between 1 and 50'),
     ({'robot': 'sim_trikke', 'gait': 'phi1', 'cycles': 51}, r'cycles: must be between 1 and'),
-    ({'robot': 'sim_trikke', 'gait': 'phi1', 'period': -1.0}, r'period: must be in \(0, 600\]'),
+    ({'robot': 'sim_trikke', 'gait': 'phi1', 'period': -1.0}, r'period: must be in \[0.01, 600\]'),
+    # A system without a robot file has no velocity limit: the period's own bound holds.
+    ({'system': 'trikke', 'gait': 'phi1', 'period': 7.3e-276}, r'period: must be in \[0.01,'),
     ({'robot': 'sim_trikke', 'gait': 'phi1', 'period': math.nan}, r'period: must be finite'),
     ({'robot': 'sim_trikke', 'gait': 'phi1', 'amplitude_scale': -2.0}, r'amplitude_scale'),
     ({'robot': 'sim_trikke', 'direction_goal': '+z'}, r"'\+z' is not a direction.*\+theta"),

@@ -101,6 +101,7 @@ def resolve_gait(args: argparse.Namespace, model: Any) -> Any:
     :raises GaitError: for none or both given, an unknown gait, or bad expressions.
     """
     from gait_planner.gaits import expression_gait, get_gait
+    from gait_planner.gaits.base import check_period
 
     name = getattr(args, 'gait', None)
     exprs = getattr(args, 'expr', None)
@@ -117,9 +118,7 @@ def resolve_gait(args: argparse.Namespace, model: Any) -> Any:
         gait = get_gait(args.system, name)
     period = getattr(args, 'period', None)
     if period is not None:
-        if not math.isfinite(period) or period <= 0:
-            raise GaitError(f'--period must be a positive number of seconds, got {period!r}.')
-        gait = gait.with_(period=float(period))
+        gait = gait.with_(period=check_period(period, '--period'))
     return gait
 
 

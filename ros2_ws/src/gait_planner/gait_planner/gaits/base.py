@@ -28,21 +28,30 @@ from gait_planner.expr import compile_expression, CompiledExpression
 
 __all__ = [
     'CLOSURE_TOL',
+    'MAX_PERIOD',
+    'MIN_PERIOD',
     'ExpressionGait',
     'FourierGait',
     'Gait',
+    'check_period',
 ]
 
 TWO_PI = 2.0 * math.pi
 #: Largest gap |c(2*pi) - c(0)| a gait may have and still count as closed.
 CLOSURE_TOL = 1e-9
+#: Seconds per cycle a gait may have: a 10 ms cycle is beyond any actuator (and far shorter ones
+#: overflow the time scaling, omega = 2*pi/period); ten minutes is the longest.
+MIN_PERIOD = 0.01
+MAX_PERIOD = 600.0
 
 
-def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0.0:
-        raise GaitError(f'{name} must be a positive finite number, got {value!r}.')
-    return value
+def check_period(value: float, name: str = 'period') -> float:
+    """Return ``value`` as a float if it is a period in [MIN_PERIOD, MAX_PERIOD] seconds."""
+    period = float(value)
+    if not MIN_PERIOD <= period <= MAX_PERIOD:  # also refuses NaN
+        raise GaitError(f'{name} must be in [{MIN_PERIOD:g}, {MAX_PERIOD:g}] seconds, got '
+                        f'{value!r}.')
+    return period
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -67,7 +76,7 @@ class Gait:
 
     def __post_init__(self) -> None:
         """Validate the common fields."""
-        _check_positive('period', self.period)
+        check_period(self.period)
         if not math.isfinite(float(self.scale)):
             raise GaitError(f'scale must be finite, got {self.scale!r}.')
         if not math.isfinite(float(self.phase)):

@@ -114,7 +114,7 @@ def test_sigterm_while_streaming_holds_the_servos_and_exits_cleanly(tmp_path, ro
             daemon=True)
         streaming.start()
         time.sleep(0.8)
-        sent = time.monotonic()
+        before = len(_target_frames(emu))
         bridge.signal(signal.SIGTERM)
         wait_until(lambda: not bridge.alive(), 10, what='the bridge to exit on SIGTERM')
         streaming.join(5.0)
@@ -123,7 +123,7 @@ def test_sigterm_while_streaming_holds_the_servos_and_exits_cleanly(tmp_path, ro
         t_hold, held = frames[-1]
         # The last frame is the hold, written after the SIGTERM: the targets become the
         # measured positions (one read-back old at most), and the servos stay there.
-        assert t_hold > sent
+        assert len(frames) > before, 'no frame written after the SIGTERM'
         time.sleep(0.3)
         assert _target_frames(emu)[-1][0] == t_hold
         assert [s.target for s in emu.servos[:2]] == list(held)

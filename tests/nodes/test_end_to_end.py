@@ -117,6 +117,23 @@ def _trajectory_table(traj):
     return _sec(traj.header.stamp), t, q
 
 
+def _execute(probe, wait_until, robot, gait, *, period, odom_after):
+    """
+    Execute 2 cycles of ``gait`` by the action and wait for odometry past the end.
+
+    :returns: the action result, the published trajectory, its start and end stamps (s).
+    """
+    handle = probe.send(wait_until, robot=robot, gait=gait, cycles=2, period=period)
+    result = probe.result(handle, wait_until, 40)
+    assert result.success, result.message
+    traj = probe.trajectories[-1]
+    t0, t, _ = _trajectory_table(traj)
+    end = t0 + t[-1]
+    wait_until(lambda: probe.odom and _sec(probe.odom[-1].header.stamp) > end + odom_after,
+               10, what=f'odometry {odom_after:g} s after the end')
+    return result, traj, t0, end
+
+
 def _check_tracking(probe, traj, tol):
     """
     Assert that /joint_states follows the trajectory within ``tol`` where it was commanded.
@@ -161,15 +178,8 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_hold
     suite = _up(spawn, 'sim_vi_snakeboard')
     probe = Probe(rclpy_context)
     try:
-        handle = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi1', cycles=2,
-                            period=2.0)
-        result = probe.result(handle, wait_until, 40)
-        assert result.success, result.message
-        traj = probe.trajectories[-1]
-        t0, t, _ = _trajectory_table(traj)
-        end = t0 + t[-1]
-        wait_until(lambda: probe.odom and _sec(probe.odom[-1].header.stamp) > end + 1.0, 10,
-                   what='odometry after the end')
+        result, traj, t0, end = _execute(probe, wait_until, 'sim_vi_snakeboard', 'KD_phi1',
+                                         period=2.0, odom_after=1.0)
         # /joint_states follows the published trajectory (zero lag: interpolation error).
         _check_tracking(probe, traj, tol=0.01)
         # /odom net displacement (the test's own) vs the planner's prediction: within 2 %.
@@ -216,15 +226,8 @@ def test_lego_pivoting_snake_with_the_mock_matches_prediction(spawn, ros_domain_
     suite = _up(spawn, 'lego_pivoting_snake')
     probe = Probe(rclpy_context)
     try:
-        handle = probe.send(wait_until, robot='lego_pivoting_snake', gait='phi1', cycles=2,
-                            period=3.0)
-        result = probe.result(handle, wait_until, 40)
-        assert result.success, result.message
-        traj = probe.trajectories[-1]
-        t0, t, _ = _trajectory_table(traj)
-        end = t0 + t[-1]
-        wait_until(lambda: probe.odom and _sec(probe.odom[-1].header.stamp) > end, 10,
-                   what='odometry at the end')
+        result, traj, t0, end = _execute(probe, wait_until, 'lego_pivoting_snake', 'phi1',
+                                         period=3.0, odom_after=0.0)
         _check_tracking(probe, traj, tol=0.01)
         measured = probe.relative('SO(2)', t0, end)
         predicted = np.array(result.predicted_net_displacement)

@@ -51,14 +51,16 @@ def trajectory_msg(plan: planning.Plan) -> JointTrajectory:
     msg.header.frame_id = ''
     msg.header.stamp = Time(sec=0, nanosec=0)
     msg.joint_names = list(plan.joint_names)
-    points = []
-    for i, t in enumerate(plan.times):
-        points.append(JointTrajectoryPoint(
-            positions=[float(v) for v in plan.positions[i]],
-            velocities=[float(v) for v in plan.velocities[i]],
-            accelerations=[float(v) for v in plan.accelerations[i]],
-            time_from_start=duration_msg(float(t))))
-    msg.points = points
+    # Whole arrays to Python floats at once (the per-element float() loop was most of it).
+    ns = np.round(np.asarray(plan.times, float) * 1e9).astype(np.int64)
+    sec, nanosec = np.divmod(ns, 1_000_000_000)
+    msg.points = [
+        JointTrajectoryPoint(positions=p, velocities=v, accelerations=a,
+                             time_from_start=Duration(sec=s, nanosec=n))
+        for p, v, a, s, n in zip(np.asarray(plan.positions, float).tolist(),
+                                 np.asarray(plan.velocities, float).tolist(),
+                                 np.asarray(plan.accelerations, float).tolist(),
+                                 sec.tolist(), nanosec.tolist(), strict=True)]
     return msg
 
 

@@ -25,7 +25,7 @@ from gait_planner.planning_records import (GaitListing, GaitSummary, Plan, PlanE
                                            PlannerOverrides, PlanRequest)
 from gait_planner.planning_select import (choose_direction, core_module, known_robots,
                                           known_systems, list_gaits, resolve, select_gait,
-                                          simulate_cycle, target_model, warm_up)
+                                          simulate_cycle, target_model, unit_grid, warm_up)
 
 __all__ = [
     'MAX_AMPLITUDE_SCALE',
@@ -152,10 +152,11 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     model = target_model(target)
     gait, label, sim_or_key = select_gait(request, target, model, scale)
     joints = target.joints or JointSpec.identity(tuple(model.base_coordinates))
-    # The path at period 2*pi: positions (checked once), rates (scale with the period).
+    # The path at period 2*pi (cached per gait): positions, rates (scale with the period).
     unit = gait
-    s = np.unique(np.concatenate([np.linspace(0.0, 2 * math.pi, 1201), unit.breakpoints(1)]))
-    t_min, binding = shortest_period(joints, unit.r_dot(s), unit.r_ddot(s))
+    grid = unit_grid(model, unit, None if hasattr(sim_or_key, 'net') else sim_or_key)
+    s = grid.s
+    t_min, binding = shortest_period(joints, grid.r_dot, grid.r_ddot)
     notes = []
     if period_req == 0.0:
         period = target.default_period
@@ -172,7 +173,7 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     gait = _Timed(unit, period)
     t_check = s * (period / (2 * math.pi))
     gait_name = f'the gait {getattr(gait, "name", "")!r}'
-    r_check = gait.r(t_check)
+    r_check = grid.r  # = gait.r(t_check): the same phases
     if not np.all(np.isfinite(r_check)):
         raise PlanError(f'{gait_name} is not finite along its path.')
     _check_positions(joints, t_check, joints.to_joints(r_check), gait_name)

@@ -25,6 +25,7 @@ from gait_planner.planning_records import (GaitListing, GaitSummary, PlanError,
 
 __all__ = [
     'Target',
+    'UnitGrid',
     'choose_direction',
     'core_module',
     'known_robots',
@@ -35,6 +36,7 @@ __all__ = [
     'select_gait',
     'simulate_cycle',
     'target_model',
+    'unit_grid',
     'warm_up',
 ]
 
@@ -43,6 +45,9 @@ _LOCK = threading.RLock()
 _MODELS: dict[Any, Any] = {}
 _SIMULATIONS: dict[Any, Any] = {}
 _SCALED: dict[Any, Any] = {}
+_GRIDS: dict[Any, Any] = {}
+#: Phases of the check grid of a gait at period 2*pi (plus its breakpoints).
+_GRID_POINTS = 1201
 #: Settings of a bare system (no robot file): the schema's defaults.
 _BARE_PERIOD, _BARE_SPACING, _BARE_MAX_CYCLES = 4.0, 0.02, 50
 _DIRECTION = re.compile(r'^\s*([+-]?)\s*([A-Za-z_][A-Za-z0-9_]*)\s*$')
@@ -165,6 +170,43 @@ def simulate_cycle(model: Any, gait: Any, key: Any) -> Any:
         with _LOCK:
             _SIMULATIONS[full_key] = result
     return result
+
+
+@dataclass(frozen=True)
+class UnitGrid:
+    """A gait at period 2*pi on the planner's check grid: phases s (the times at period 2*pi)."""
+
+    s: np.ndarray
+    r: np.ndarray
+    r_dot: np.ndarray
+    r_ddot: np.ndarray
+
+
+def unit_grid(model: Any, gait: Any, key: Any) -> UnitGrid:
+    """
+    Return ``gait`` (at period 2*pi) evaluated on its check grid, cached by ``key``.
+
+    Every request for the same gait checks the same path: the period only rescales the times
+    and the rates. ``key`` None (a direction goal's gait) is not cached.
+    """
+    full_key = None if key is None else (model.system_id,
+                                         tuple(sorted(model.parameters.items())), key)
+    if full_key is not None:
+        with _LOCK:
+            cached = _GRIDS.get(full_key)
+        if cached is not None:
+            return cached
+    s = np.unique(np.concatenate([np.linspace(0.0, 2 * math.pi, _GRID_POINTS),
+                                  gait.breakpoints(1)]))
+    grid = UnitGrid(s, gait.r(s), gait.r_dot(s), gait.r_ddot(s))
+    for a in (grid.s, grid.r, grid.r_dot, grid.r_ddot):
+        a.setflags(write=False)  # shared between requests
+    if full_key is not None:
+        with _LOCK:
+            if len(_GRIDS) > 256:
+                _GRIDS.clear()
+            _GRIDS[full_key] = grid
+    return grid
 
 
 def warm_up(robot: str) -> None:
@@ -302,7 +344,8 @@ def _scaled(model: Any, gait: Any, key: Any, scale: float) -> Any:
     """
     if scale == 1.0 and abs(float(gait.period) - 2 * math.pi) < 1e-12:
         return gait
-    full_key = (model.system_id, key, scale)
+    # The parameters too: an expression gait may use them, and robots of one system differ.
+    full_key = (model.system_id, tuple(sorted(model.parameters.items())), key, scale)
     with _LOCK:
         cached = _SCALED.get(full_key)
         if cached is None:

@@ -225,3 +225,48 @@ def test_random_requests_are_answered_without_crashing(
         assert str(exc)
     else:
         assert np.all(np.isfinite(plan.positions)) and plan.message
+
+
+def test_cached_check_grid_is_the_gait_on_its_grid_and_read_only():
+    from gait_planner.planning_select import resolve, select_gait, target_model, unit_grid
+
+    target = resolve('lego_pivoting_snake', '', P.PlannerOverrides())
+    model = target_model(target)
+    request = P.PlanRequest(robot='lego_pivoting_snake', gait='phi1', cycles=1)
+    gait, _, key = select_gait(request, target, model, 1.0)
+    grid = unit_grid(model, gait, key)
+    assert unit_grid(model, gait, key) is grid  # cached
+    np.testing.assert_array_equal(grid.r, gait.r(grid.s))
+    np.testing.assert_array_equal(grid.r_ddot, gait.r_ddot(grid.s))
+    with pytest.raises(ValueError):
+        grid.r[0, 0] = 1.0
+    # A plan after plans of the same gait at other scales and periods is unchanged.
+    first = P.plan_gait(request)
+    P.plan_gait(P.PlanRequest(robot='lego_pivoting_snake', gait='phi1', cycles=2,
+                              amplitude_scale=0.5, period=9.0))
+    again = P.plan_gait(request)
+    np.testing.assert_array_equal(first.positions, again.positions)
+    np.testing.assert_array_equal(first.path_poses, again.path_poses)
+
+
+def test_expression_gaits_with_parameters_are_not_shared_between_parameter_sets():
+    # sim_vi_snakeboard (default parameters) and vi_snakeboard (Ch. 8 set, R = 2L): an
+    # expression in L is a different gait for each, even through the planner's caches.
+    from gait_planner import planning_select
+
+    def clear():
+        for cache in (planning_select._SCALED, planning_select._GRIDS,
+                      planning_select._SIMULATIONS):
+            cache.clear()
+
+    request = P.PlanRequest(robot='vi_snakeboard', expressions=('0.3*sin(t) + 0.3',
+                                                                 'L*cos(t) - 0.5'),
+                            cycles=1, amplitude_scale=0.5)
+    clear()
+    reference = P.plan_gait(request)  # cold caches
+    clear()
+    P.plan_gait(P.PlanRequest(robot='sim_vi_snakeboard', expressions=request.expressions,
+                              cycles=1, amplitude_scale=0.5))
+    warm = P.plan_gait(request)  # after the other parameter set filled the caches
+    np.testing.assert_array_equal(warm.positions, reference.positions)
+    np.testing.assert_array_equal(warm.path_poses, reference.path_poses)

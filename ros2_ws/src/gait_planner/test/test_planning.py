@@ -259,9 +259,9 @@ def test_expression_gaits_with_parameters_are_not_shared_between_parameter_sets(
                       planning_select._SIMULATIONS):
             cache.clear()
 
-    request = P.PlanRequest(robot='vi_snakeboard', expressions=('0.3*sin(t) + 0.3',
-                                                                 'L*cos(t) - 0.5'),
-                            cycles=1, amplitude_scale=0.5)
+    exprs = ('0.3*sin(t) + 0.3', 'L*cos(t) - 0.5')
+    request = P.PlanRequest(robot='vi_snakeboard', expressions=exprs, cycles=1,
+                            amplitude_scale=0.5)
     clear()
     reference = P.plan_gait(request)  # cold caches
     clear()

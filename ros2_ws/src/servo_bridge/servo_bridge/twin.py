@@ -125,8 +125,8 @@ class DigitalTwin:
         self._p = int(model.l - model.k) if model.has_momentum else 0
         self._rho = np.zeros(self._p)
         self._xi = np.zeros(int(model.l))
-        #: The state just after the last command was taken (the point a late command rewinds
-        #: to), and the number of out-of-order commands dropped.
+        #: The state where the twin began to advance on its own after the last command (the
+        #: point a late command rewinds to); None while commands keep coming.
         self._mark: tuple[Any, ...] | None = None
         self.stale_commands = 0
         self.revisions = 0
@@ -175,13 +175,13 @@ class DigitalTwin:
             self._restore(self._mark)
             self.revisions += 1
             self._advance(float(time), p, v)
-        elif self._mark is not None and time < self._mark[0]:
+        elif self._cmd is not None and time < self._cmd[0]:
             self.stale_commands += 1  # older than the command already taken
             return self.state()
         elif time > self._time:
             self._advance(float(time), p, v)
         self._cmd = (float(time), p, v)
-        self._mark = self._snapshot()
+        self._mark = None
         return self.state()
 
     def advance(self, time: float) -> TwinState:
@@ -189,6 +189,8 @@ class DigitalTwin:
         if self._time is None:
             self._time = float(time)
         elif time > self._time:
+            if self._mark is None:
+                self._mark = self._snapshot()
             hold = self._y.copy() if self._cmd is None else self._cmd[1].copy()
             self._advance(float(time), hold, np.zeros_like(hold), extrapolate=True)
         return self.state()

@@ -48,3 +48,37 @@ def test_planner_lists_systems_and_robots_and_rejects_unknown_robot(ros_process,
         assert proc.alive()
     finally:
         node.destroy_node()
+
+
+def test_an_unexpected_error_is_answered_and_the_node_keeps_serving(rclpy_context,
+                                                                   monkeypatch):
+    # In-process: the node's callbacks themselves, with the core failing unexpectedly once.
+    from gait_interfaces.srv import ListGaits, PlanGait
+    from gait_planner import planning
+    from gait_planner.planner_node import PlannerNode
+
+    node = PlannerNode(context=rclpy_context)
+    try:
+        def broken(*args, **kwargs):
+            raise RuntimeError('disk on fire')
+
+        with monkeypatch.context() as patch:
+            patch.setattr(planning, 'list_gaits', broken)
+            patch.setattr(planning, 'plan_gait', broken)
+            listing = node.list_gaits_callback(ListGaits.Request(), ListGaits.Response())
+            plan = node.plan_gait_callback(
+                PlanGait.Request(robot='sim_trikke', gait='phi1', cycles=1),
+                PlanGait.Response())
+        assert listing.success is False and 'internal error in list_gaits' in listing.message
+        assert 'disk on fire' in listing.message
+        assert plan.success is False and 'internal error in plan_gait' in plan.message
+        # A request's own fault is answered with the planner's message, and then it serves.
+        bad = node.plan_gait_callback(PlanGait.Request(robot='no_such_robot', gait='x',
+                                                       cycles=1), PlanGait.Response())
+        assert bad.success is False and 'no_such_robot' in bad.message
+        good = node.plan_gait_callback(PlanGait.Request(robot='sim_trikke', gait='phi1',
+                                                        cycles=1), PlanGait.Response())
+        assert good.success, good.message
+        assert len(good.trajectory.points) > 10
+    finally:
+        node.destroy_node()

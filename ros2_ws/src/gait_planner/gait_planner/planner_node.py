@@ -12,9 +12,10 @@ answers ``success=False`` with a message while the node keeps serving.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 import threading
 import time
-from typing import Any
+from typing import Any, TypeVar
 
 from gait_interfaces.msg import GaitPrediction
 from gait_interfaces.srv import ListGaits, PlanGait
@@ -32,6 +33,8 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
 __all__ = ['PlannerNode', 'main']
+
+T = TypeVar('T')
 
 #: QoS of ~/joint_trajectory and ~/predicted_path: a late-joining executor still gets the plan.
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -123,22 +126,32 @@ class PlannerNode(Node):
         """Answer ~/list_gaits: systems, robots and the gaits of a robot's or system's model."""
         response.systems = list(planning.known_systems())
         response.robots = list(planning.known_robots())
-        try:
-            listing = planning.list_gaits(request.robot, request.system,
-                                          default_robot=self.settings().robot)
-        except planning.PlanError as exc:
-            response.success = False
-            response.message = str(exc)
-            return response
-        except Exception as exc:  # the node must keep serving: report it
-            self.get_logger().error(f'list_gaits failed: {exc!r}')
-            response.success = False
-            response.message = f'internal error: {exc!r}'
+        listing = self._answer(response, 'list_gaits', lambda: planning.list_gaits(
+            request.robot, request.system, default_robot=self.settings().robot))
+        if listing is None:
             return response
         response.gaits = [gait_info_msg(g) for g in listing.gaits]
         response.success = True
         response.message = listing.message
         return response
+
+    def _answer(self, response: Any, what: str, compute: Callable[[], T]) -> T | None:
+        """
+        Return ``compute()``, or None with ``response`` set to the failure.
+
+        A PlanError is the request's fault (its message goes back as it is); anything else is
+        logged and reported as an internal error, and the node keeps serving.
+        """
+        try:
+            return compute()
+        except planning.PlanError as exc:
+            response.success = False
+            response.message = str(exc)
+        except Exception as exc:
+            self.get_logger().error(f'{what} failed: {exc!r}')
+            response.success = False
+            response.message = f'internal error in {what}: {exc!r}'
+        return None
 
     def make_plan_wait_joints(self, timeout: float) -> bool:
         """Wait up to ``timeout`` seconds for a first /joint_states; return True if known."""
@@ -159,16 +172,9 @@ class PlannerNode(Node):
     def plan_gait_callback(self, request: PlanGait.Request,
                            response: PlanGait.Response) -> PlanGait.Response:
         """Answer ~/plan_gait: validate, plan and predict; success=False with a message else."""
-        try:
-            plan = self.make_plan(request_from_msg(request))
-        except planning.PlanError as exc:
-            response.success = False
-            response.message = str(exc)
-            return response
-        except Exception as exc:  # the node must keep serving: report it
-            self.get_logger().error(f'plan_gait failed: {exc!r}')
-            response.success = False
-            response.message = f'internal error while planning: {exc!r}'
+        plan = self._answer(response, 'plan_gait',
+                            lambda: self.make_plan(request_from_msg(request)))
+        if plan is None:
             return response
         stamp = self.get_clock().now().to_msg()
         response.success = True

@@ -15,8 +15,8 @@ from pathlib import Path
 import sys
 from typing import Any
 
-__all__ = ['GaitctlError', 'call_service', 'find_executable', 'message_to_dict',
-           'print_json', 'ros_node', 'spin_until']
+__all__ = ['GaitctlError', 'ask_planner', 'call_service', 'find_executable',
+           'message_to_dict', 'print_json', 'ros_node', 'spin_until']
 
 
 class GaitctlError(RuntimeError):
@@ -123,3 +123,27 @@ def print_json(data: Any) -> None:
     """Print data as indented JSON on stdout."""
     json.dump(data, sys.stdout, indent=2, default=str)
     sys.stdout.write('\n')
+
+
+def ask_planner(verb: str, srv_type: Any, service: str, request: Any, timeout: float,
+                as_json: bool) -> tuple[Any, int | None]:
+    """
+    Call a planner service for ``gaitctl VERB``; return ``(response, exit code or None)``.
+
+    An exit code means the answer is already printed (``--json``: the whole response) or the
+    call or the request failed (the reason on stderr); None means the verb prints the
+    successful response itself.
+    """
+    try:
+        with ros_node(f'gaitctl_{verb}') as node:
+            response = call_service(node, srv_type, service, request, timeout)
+    except GaitctlError as exc:
+        print(f'gaitctl {verb}: {exc}', file=sys.stderr)
+        return None, 1
+    if as_json:
+        print_json(message_to_dict(response))
+        return response, 0 if response.success else 1
+    if not response.success:
+        print(f'gaitctl {verb}: {response.message}', file=sys.stderr)
+        return response, 1
+    return response, None

@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from gait_bringup.gaitctl._ros import (
-    call_service, GaitctlError, message_to_dict, print_json, ros_node)
+from gait_bringup.gaitctl._ros import ask_planner
 from gait_bringup.robot_config import list_robots
 
 __all__ = ['list_gaits', 'register', 'split_target']
@@ -37,20 +35,11 @@ def list_gaits(args: argparse.Namespace) -> int:
     from gait_interfaces.srv import ListGaits
 
     robot, system = split_target(args.target)
-    try:
-        with ros_node('gaitctl_list') as node:
-            response = call_service(node, ListGaits, f'{args.planner}/list_gaits',
-                                    ListGaits.Request(robot=robot, system=system),
-                                    args.timeout)
-    except GaitctlError as exc:
-        print(f'gaitctl list: {exc}', file=sys.stderr)
-        return 1
-    if args.json:
-        print_json(message_to_dict(response))
-        return 0 if response.success else 1
-    if not response.success:
-        print(f'gaitctl list: {response.message}', file=sys.stderr)
-        return 1
+    response, code = ask_planner('list', ListGaits, f'{args.planner}/list_gaits',
+                                 ListGaits.Request(robot=robot, system=system), args.timeout,
+                                 args.json)
+    if code is not None:
+        return code
     print('systems: ' + ', '.join(response.systems))
     print('robots:  ' + ', '.join(response.robots))
     if response.message:

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
-from gait_bringup.gaitctl._ros import (
-    call_service, GaitctlError, message_to_dict, print_json, ros_node)
+from gait_bringup.gaitctl._ros import ask_planner
 from gait_bringup.gaitctl.list import split_target
 
 __all__ = ['add_request_arguments', 'fill_request', 'plan', 'register']
@@ -59,19 +57,11 @@ def plan(args: argparse.Namespace) -> int:
     """Call the service and print the answer; 1 on failure."""
     from gait_interfaces.srv import PlanGait
 
-    try:
-        with ros_node('gaitctl_plan') as node:
-            response = call_service(node, PlanGait, f'{args.planner}/plan_gait',
-                                    fill_request(PlanGait.Request(), args), args.timeout)
-    except GaitctlError as exc:
-        print(f'gaitctl plan: {exc}', file=sys.stderr)
-        return 1
-    if args.json:
-        print_json(message_to_dict(response))
-        return 0 if response.success else 1
-    if not response.success:
-        print(f'gaitctl plan: {response.message}', file=sys.stderr)
-        return 1
+    response, code = ask_planner('plan', PlanGait, f'{args.planner}/plan_gait',
+                                 fill_request(PlanGait.Request(), args), args.timeout,
+                                 args.json)
+    if code is not None:
+        return code
     pred = response.prediction
     traj = response.trajectory
     duration = 0.0

@@ -9,6 +9,7 @@ trajectory's start and end stamps (within 2 % with zero actuator lag).
 
 from itertools import pairwise
 import math
+import queue
 import shutil
 import threading
 import time
@@ -54,10 +55,44 @@ class Probe:
         self.goal_type = ExecuteGait.Goal
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self._calls: queue.Queue = queue.Queue()
+        self._done = threading.Event()
+        self.thread = threading.Thread(target=self._spin, daemon=True)
         self.thread.start()
 
+    def _spin(self):
+        while not self._done.is_set():
+            while True:
+                try:
+                    fn, box, ready = self._calls.get_nowait()
+                except queue.Empty:
+                    break
+                try:
+                    box.append((fn(), None))
+                except Exception as exc:  # handed back to the caller
+                    box.append((None, exc))
+                ready.set()
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def on_spin_thread(self, fn):
+        """
+        Return ``fn()`` run on the spinning thread.
+
+        rclpy 7.1.6's ActionClient.*_async race the executor when called from another thread
+        (ros2/rclpy#1123): a response taken before the request is registered is dropped, and
+        the future never completes.
+        """
+        box, ready = [], threading.Event()
+        self._calls.put((fn, box, ready))
+        assert ready.wait(10.0), 'the probe thread did not run the call'
+        value, exc = box[0]
+        if exc is not None:
+            raise exc
+        return value
+
     def close(self):
+        self._done.set()
+        self.thread.join(5.0)
         self.executor.shutdown()
         self.node.destroy_node()
 
@@ -66,14 +101,14 @@ class Probe:
         # As a user would: the suite is up once the bridge publishes the joints.
         wait_until(lambda: self.joints, 30, what='/joint_states from the mock bridge')
         goal = self.goal_type(**fields)
-        future = self.client.send_goal_async(goal)
+        future = self.on_spin_thread(lambda: self.client.send_goal_async(goal))
         wait_until(future.done, 20, what='goal response')
         handle = future.result()
         assert handle.accepted
         return handle
 
     def result(self, handle, wait_until, timeout):
-        future = handle.get_result_async()
+        future = self.on_spin_thread(handle.get_result_async)
         wait_until(future.done, timeout, what='action result')
         return future.result().result
 
@@ -195,7 +230,7 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_hold
         handle = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi2', cycles=3,
                             period=2.0)
         time.sleep(2.5)
-        cancel = handle.cancel_goal_async()
+        cancel = probe.on_spin_thread(handle.cancel_goal_async)
         wait_until(cancel.done, 10, what='cancel answer')
         result = probe.result(handle, wait_until, 10)
         assert not result.success and 'canceled' in result.message

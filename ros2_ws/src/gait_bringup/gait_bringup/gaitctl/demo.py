@@ -140,8 +140,6 @@ def run_one(run: DemoRun, out: Path, tolerance: float) -> dict[str, Any]:
     print(f'== {run.robot}: {run.gait} x {run.cycles} cycles, {run.why}', flush=True)
     with _background([*_gaitctl(), 'up', run.robot, '--mock'], out / 'suite.log') as up:
         _wait_for_suite(run.robot, up, out / 'suite.log')
-        plan = json.loads(_run(['plan', run.robot, run.gait, '--cycles', str(run.cycles),
-                                '--json'], 'planning', 120).stdout)
         # execute --record runs a recorder_node for the execution; it stores the planner's
         # latched ~/prediction (cycles, period, approach and each cycle's predicted
         # displacement) in the bag, so the bag explains itself.
@@ -153,7 +151,7 @@ def run_one(run: DemoRun, out: Path, tolerance: float) -> dict[str, Any]:
     summary = json.loads(_run(['analyze', str(bag), '--out', str(analysis_dir), '--json'],
                               'analysis', 300).stdout)
     summary['execute_result'] = result
-    summary['plan_message'] = plan.get('message', '')
+    summary['plan_message'] = result.get('message', '')  # the planner's account of the plan
     (out / 'demo_summary.json').write_text(json.dumps(summary, indent=2))
     return summary
 

@@ -10,12 +10,13 @@ reversal), an expression gait, or the library gait that best moves along a direc
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 import importlib
 import math
 import re
 import threading
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -48,6 +49,34 @@ _SCALED: dict[Any, Any] = {}
 _GRIDS: dict[Any, Any] = {}
 #: Phases of the check grid of a gait at period 2*pi (plus its breakpoints).
 _GRID_POINTS = 1201
+#: Entries of the per-gait caches (scaled gaits, check grids) before they start afresh.
+_CACHE_LIMIT = 256
+T = TypeVar('T')
+
+
+def _memo(store: dict[Any, Any], key: Any, compute: Callable[[], T],
+          limit: int | None = None) -> T:
+    """
+    Return ``store[key]``, computed by ``compute()`` the first time.
+
+    ``compute`` runs outside the lock (two threads may both compute; the first stored wins);
+    ``limit`` empties the store when it is full.
+    """
+    with _LOCK:
+        if key in store:
+            return store[key]
+    value = compute()
+    with _LOCK:
+        if limit is not None and len(store) >= limit:
+            store.clear()
+        return store.setdefault(key, value)
+
+
+def _model_key(model: Any) -> tuple[Any, ...]:
+    """Return what identifies a compiled model: its system and parameter values."""
+    return model.system_id, tuple(sorted(model.parameters.items()))
+
+
 #: Settings of a bare system (no robot file): the schema's defaults.
 _BARE_PERIOD, _BARE_SPACING, _BARE_MAX_CYCLES = 4.0, 0.02, 50
 _DIRECTION = re.compile(r'^\s*([+-]?)\s*([A-Za-z_][A-Za-z0-9_]*)\s*$')
@@ -125,19 +154,16 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
 
 def target_model(target: Target) -> Any:
     """Return the compiled model of a target (cached; PlanError on a model error)."""
-    key = (target.system, target.params, target.parameter_set)
-    with _LOCK:
-        model = _MODELS.get(key)
-        if model is None:
-            load_model = core_module('gait_planner.model').load_model
-            errors = core_module('gait_planner.errors')
-            try:
-                model = load_model(target.system, params=dict(target.params) or None,
-                                   parameter_set=target.parameter_set)
-            except errors.ModelError as exc:
-                raise PlanError(f'model of {target.system}: {exc}') from exc
-            _MODELS[key] = model
-        return model
+    def load() -> Any:
+        load_model = core_module('gait_planner.model').load_model
+        errors = core_module('gait_planner.errors')
+        try:
+            return load_model(target.system, params=dict(target.params) or None,
+                              parameter_set=target.parameter_set)
+        except errors.ModelError as exc:
+            raise PlanError(f'model of {target.system}: {exc}') from exc
+
+    return _memo(_MODELS, (target.system, target.params, target.parameter_set), load)
 
 
 def library_specs(system: str) -> tuple[Any, ...]:
@@ -157,19 +183,15 @@ def simulate_cycle(model: Any, gait: Any, key: Any) -> Any:
     The net motion per cycle does not depend on the period: the reduced equations are
     invariant under time scaling when rho starts at 0.
     """
-    full_key = (model.system_id, tuple(sorted(model.parameters.items())), key)
-    with _LOCK:
-        result = _SIMULATIONS.get(full_key)
-    if result is None:
+    def run() -> Any:
         simulate = core_module('gait_planner.simulate').simulate
         errors = core_module('gait_planner.errors')
         try:
-            result = simulate(model, gait, 1)
+            return simulate(model, gait, 1)
         except errors.GaitError as exc:
             raise PlanError(str(exc)) from exc
-        with _LOCK:
-            _SIMULATIONS[full_key] = result
-    return result
+
+    return _memo(_SIMULATIONS, (*_model_key(model), key), run)
 
 
 @dataclass(frozen=True)
@@ -189,24 +211,17 @@ def unit_grid(model: Any, gait: Any, key: Any) -> UnitGrid:
     Every request for the same gait checks the same path: the period only rescales the times
     and the rates. ``key`` None (a direction goal's gait) is not cached.
     """
-    full_key = None if key is None else (model.system_id,
-                                         tuple(sorted(model.parameters.items())), key)
-    if full_key is not None:
-        with _LOCK:
-            cached = _GRIDS.get(full_key)
-        if cached is not None:
-            return cached
-    s = np.unique(np.concatenate([np.linspace(0.0, 2 * math.pi, _GRID_POINTS),
-                                  gait.breakpoints(1)]))
-    grid = UnitGrid(s, gait.r(s), gait.r_dot(s), gait.r_ddot(s))
-    for a in (grid.s, grid.r, grid.r_dot, grid.r_ddot):
-        a.setflags(write=False)  # shared between requests
-    if full_key is not None:
-        with _LOCK:
-            if len(_GRIDS) > 256:
-                _GRIDS.clear()
-            _GRIDS[full_key] = grid
-    return grid
+    def evaluate() -> UnitGrid:
+        s = np.unique(np.concatenate([np.linspace(0.0, 2 * math.pi, _GRID_POINTS),
+                                      gait.breakpoints(1)]))
+        grid = UnitGrid(s, gait.r(s), gait.r_dot(s), gait.r_ddot(s))
+        for a in (grid.s, grid.r, grid.r_dot, grid.r_ddot):
+            a.setflags(write=False)  # shared between requests
+        return grid
+
+    if key is None:
+        return evaluate()
+    return _memo(_GRIDS, (*_model_key(model), key), evaluate, _CACHE_LIMIT)
 
 
 def warm_up(robot: str) -> None:
@@ -345,12 +360,5 @@ def _scaled(model: Any, gait: Any, key: Any, scale: float) -> Any:
     if scale == 1.0 and abs(float(gait.period) - 2 * math.pi) < 1e-12:
         return gait
     # The parameters too: an expression gait may use them, and robots of one system differ.
-    full_key = (model.system_id, tuple(sorted(model.parameters.items())), key, scale)
-    with _LOCK:
-        cached = _SCALED.get(full_key)
-        if cached is None:
-            cached = gait.with_(scale=scale, period=2 * math.pi)
-            if len(_SCALED) > 256:
-                _SCALED.clear()
-            _SCALED[full_key] = cached
-        return cached
+    return _memo(_SCALED, (*_model_key(model), key, scale),
+                 lambda: gait.with_(scale=scale, period=2 * math.pi), _CACHE_LIMIT)

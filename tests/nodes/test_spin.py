@@ -69,3 +69,60 @@ def test_each_callback_is_submitted_once_while_a_worker_is_busy(rclpy_context):
     # One submission per callback run, give or take the few taken in the instant between a
     # worker picking a task and marking it executing.
     assert submissions <= 1.1 * runs + 20, (submissions, ran)
+
+
+_RACE = r'''
+import sys, types
+import rclpy, rclpy.executors
+from gait_planner.ros import spin_node
+
+real = rclpy.executors._rclpy
+calls = {'n': 0}
+
+def wait_set(*args, **kwargs):
+    # A SIGTERM landing after the spin loop's context.ok() check and before the wait set is
+    # built: rclpy's signal handler shuts the context down in exactly this window.
+    calls['n'] += 1
+    if calls['n'] == 3:
+        rclpy.shutdown()
+    return real.WaitSet(*args, **kwargs)
+
+proxy = types.SimpleNamespace(**{k: getattr(real, k) for k in dir(real) if not k.startswith('__')})
+proxy.WaitSet = wait_set
+rclpy.executors._rclpy = proxy
+destroyed = []
+if sys.argv[1] == 'stock':
+    rclpy.init()
+    node = rclpy.create_node('race_probe')
+    node.create_timer(0.01, lambda: None)
+    try:
+        rclpy.spin(node)
+    finally:
+        node.destroy_node()
+else:
+    def factory():
+        node = rclpy.create_node('race_probe')
+        node.create_timer(0.01, lambda: None)
+        return node
+    spin_node(factory, before_destroy=lambda node: destroyed.append(node.get_name()),
+              num_threads=None if sys.argv[1] == 'single' else 2)
+    assert destroyed == ['race_probe'], destroyed
+print('clean exit after', calls['n'], 'waits')
+'''
+
+
+@pytest.mark.parametrize('mode', ['single', 'multi'])
+def test_shutdown_between_the_ok_check_and_the_wait_ends_spin_node_cleanly(mode, ros_domain_id):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(ros_domain_id)}
+    run = subprocess.run([sys.executable, '-c', _RACE, mode], capture_output=True, text=True,
+                         timeout=60, env=env)
+    assert run.returncode == 0, run.stderr
+    assert 'clean exit after 3 waits' in run.stdout, run.stdout
+    # Reference: rclpy.spin, which the serial bridge used when CI caught this, dies there.
+    stock = subprocess.run([sys.executable, '-c', _RACE, 'stock'], capture_output=True,
+                           text=True, timeout=60, env=env)
+    assert stock.returncode != 0 and 'context is not valid' in stock.stderr, stock.stderr

@@ -26,9 +26,8 @@ import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from gait_planner.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -346,23 +345,24 @@ class BridgeNode(LifecycleNode):
         super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> int:
-    """Run the bridge node (``servo_bridge_node --ros-args -p robot:=ID -p port:=PATH``)."""
-    rclpy.init(args=args)
+def _autostarted() -> BridgeNode:
+    """Build the node and, with ``autostart``, configure and activate it."""
     node = BridgeNode()
-    code = 0
-    try:
-        if (node.get_parameter('autostart').value
-                and node.trigger_configure() == TransitionCallbackReturn.SUCCESS):
-            node.trigger_activate()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    if (node.get_parameter('autostart').value
+            and node.trigger_configure() == TransitionCallbackReturn.SUCCESS):
+        node.trigger_activate()
+    return node
 
+
+def main(args: list[str] | None = None) -> int:
+    """Run the bridge node (``servo_bridge_node --ros-args -p robot:=ID -p port:=PATH``).
+
+    :func:`gait_planner.ros.spin_node` runs it, so a SIGTERM that shuts the context down
+    between two waits ends the spin cleanly (rclpy 7.1.6 raises RCLError there, not
+    ExternalShutdownException); ``destroy_node`` then holds and closes the port.
+    """
+    spin_node(_autostarted, args)
+    return 0
 
 if __name__ == '__main__':
     sys.exit(main())

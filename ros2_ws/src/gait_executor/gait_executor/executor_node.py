@@ -21,6 +21,7 @@ from typing import Any
 from gait_executor.loop import FixedRateLoop
 from gait_executor.sampler import JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler
 from gait_interfaces.msg import ExecutorState
+from gait_planner.robot_config import load_robot
 from gait_planner.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
@@ -121,8 +122,6 @@ class ExecutorNode(Node):
     def _joint_setup(self) -> tuple[list[str], dict[str, JointLimit]]:
         robot = str(self.get_parameter('robot').value)
         if robot:
-            from gait_bringup.robot_config import load_robot  # runtime-only dependency
-
             config = load_robot(robot)
             return list(config.joint_names), {
                 j.name: JointLimit(j.limits.position_min, j.limits.position_max,

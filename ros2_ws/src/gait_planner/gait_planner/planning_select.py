@@ -96,11 +96,9 @@ def known_systems() -> tuple[str, ...]:
 
 
 def known_robots() -> tuple[str, ...]:
-    """Return the robot configuration ids (empty when gait_bringup is not installed)."""
-    try:
-        from gait_bringup.robot_config import list_robots
-    except ImportError:
-        return ()
+    """Return the robot configuration ids (none found when gait_bringup is not installed)."""
+    from gait_planner.robot_config import list_robots
+
     return tuple(list_robots())
 
 
@@ -127,10 +125,8 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
                         f'{", ".join(known_robots())}; known systems: '
                         f'{", ".join(known_systems())}.')
     if robot:
-        try:
-            from gait_bringup.robot_config import load_robot, RobotConfigError
-        except ImportError as exc:  # pragma: no cover - gait_bringup is part of the suite
-            raise PlanError(f'robot configurations not available: {exc}') from exc
+        from gait_planner.robot_config import load_robot, RobotConfigError
+
         try:
             config = load_robot(robot)
         except RobotConfigError as exc:

@@ -7,7 +7,7 @@ core's own simulation of the chosen gait (direction goals), and hand-made bad re
 
 import math
 
-from gait_bringup.robot_config import list_robots, load_robot
+from gait_planner.robot_config import list_robots, load_robot
 from gait_planner import planning as P  # noqa: N812
 from gait_planner.gaits import get_gait, library_gaits
 from gait_planner.model import load_model

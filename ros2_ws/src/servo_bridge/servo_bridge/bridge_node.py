@@ -20,12 +20,12 @@ until the node is deactivated and activated again. Watchdog: no command for the 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 import sys
 import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from gait_planner.robot_config import load_robot
 from gait_planner.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -55,39 +55,20 @@ def load_setup(robot: str, port: str = '') -> RobotSetup:
     """
     Load a robot configuration (id or path) and validate its hardware section.
 
-    Uses ``gait_bringup.robot_config.load_robot`` (ids and paths); without gait_bringup a
-    path to the YAML file is read directly.
+    :param robot: a robot id (a file of gait_bringup's ``config/robots``) or a file path.
 
     :raises ValueError: (RobotConfigError or HardwareConfigError) naming the bad key.
     """
     if not robot:
         raise HardwareConfigError("robot: parameter 'robot' is empty; give a robot id or a "
                                   'configuration file.')
-    try:
-        from gait_bringup.robot_config import load_robot
-    except ImportError:  # pragma: no cover - gait_bringup is part of the suite
-        load_robot = None
-    if load_robot is not None:
-        config = load_robot(robot)
-        names = config.joint_names
-        limits = tuple(JointLimit(j.limits.position_min, j.limits.position_max,
-                                  j.limits.velocity, j.limits.acceleration)
-                       for j in config.joints)
-        mapping: Any = config.hardware
-        robot_id = config.robot
-    else:
-        import yaml
-
-        data = yaml.safe_load(Path(robot).read_text())
-        names = tuple(j['name'] for j in data['joints'])
-        limits = tuple(JointLimit(*j['limits']['position'], j['limits']['velocity'],
-                                  j['limits']['acceleration']) for j in data['joints'])
-        mapping = data['hardware']
-        robot_id = data['robot']
-    hardware = parse_hardware(mapping, names)
+    config = load_robot(robot)
+    limits = tuple(JointLimit(j.limits.position_min, j.limits.position_max,
+                              j.limits.velocity, j.limits.acceleration) for j in config.joints)
+    hardware = parse_hardware(config.hardware, config.joint_names)
     if port:
         hardware = hardware.with_port(port)
-    return RobotSetup(robot_id, tuple(names), limits, hardware)
+    return RobotSetup(config.robot, tuple(config.joint_names), limits, hardware)
 
 
 class BridgeNode(LifecycleNode):
@@ -355,7 +336,8 @@ def _autostarted() -> BridgeNode:
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the bridge node (``servo_bridge_node --ros-args -p robot:=ID -p port:=PATH``).
+    """
+    Run the bridge node (``servo_bridge_node --ros-args -p robot:=ID -p port:=PATH``).
 
     :func:`gait_planner.ros.spin_node` runs it, so a SIGTERM that shuts the context down
     between two waits ends the spin cleanly (rclpy 7.1.6 raises RCLError there, not
@@ -363,6 +345,7 @@ def main(args: list[str] | None = None) -> int:
     """
     spin_node(_autostarted, args)
     return 0
+
 
 if __name__ == '__main__':
     sys.exit(main())

@@ -19,7 +19,7 @@ import time
 from typing import Any
 
 from gait_bringup.gaitctl._ros import find_executable, GaitctlError
-from gait_bringup.robot_config import load_robot, RobotConfigError
+from gait_planner.robot_config import load_robot, RobotConfigError
 
 __all__ = ['recorder_command', 'register', 'suite_commands', 'up']
 

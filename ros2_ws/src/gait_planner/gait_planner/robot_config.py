@@ -1,11 +1,16 @@
 """
 Robot configurations: one YAML file per robot, shared by every node of the suite.
 
-A file ``config/robots/<robot>.yaml`` names the mechanics-core system the robot is a model of
-(and its parameter set and overrides), the joints (one per base variable, with the map
-``joint = offset + direction * scale * base_variable`` and position, velocity and acceleration
-limits), optional planner settings, and a ``hardware`` section for the serial bridge. The
-hardware section is kept here as a raw mapping plus its ``protocol``; its details are parsed by
+The files are gait_bringup's data (``gait_bringup/config/robots/<robot>.yaml``, installed to
+``share/gait_bringup/config/robots``). This loader lives in gait_planner, the package every
+other one depends on, so the planner, the executor and the bridges read them through a
+declared dependency (a node given a file path needs no gait_bringup at all).
+
+A file names the mechanics-core system the robot is a model of (and its parameter set and
+overrides), the joints (one per base variable, with the map ``joint = offset + direction *
+scale * base_variable`` and position, velocity and acceleration limits), optional planner
+settings, and a ``hardware`` section for the serial bridge. The hardware section is kept here
+as a raw mapping plus its ``protocol``; its details are parsed by
 ``servo_bridge.hardware_config.parse_hardware``.
 
 Pure Python (no rclpy): :func:`load_robot` returns a frozen :class:`RobotConfig` or raises
@@ -23,6 +28,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from gait_planner.catalog import SYSTEM_IDS
 
 __all__ = [
     'CONFIG_DIR_ENV',
@@ -46,12 +53,10 @@ CONFIG_DIR_ENV = 'GAIT_ROBOT_CONFIG_PATH'
 #: Serial protocols the bridge speaks (``mock`` = the digital twin, no hardware).
 KNOWN_PROTOCOLS: tuple[str, ...] = ('maestro', 'ssc32', 'roboclaw', 'mock')
 
-#: The mechanics-core catalog's system ids (the contract's ``catalog.SYSTEM_IDS``, in catalog
-#: order). Kept here so the loader needs no core import; the planner checks the base variables
-#: against the core's description when it loads the model.
-KNOWN_SYSTEMS: tuple[str, ...] = (
-    'floating_snake', 'rr_pivot', 'pivoting_snake', 'kinematic_snake', 'trikke',
-    'snakeboard', 'vi_snakeboard', 'four_link_snake')
+#: The mechanics-core catalog's system ids (one source of truth: ``catalog.SYSTEM_IDS``; the
+#: catalog registry imports no sympy). The planner checks the base variables against the
+#: core's description when it loads the model.
+KNOWN_SYSTEMS: tuple[str, ...] = SYSTEM_IDS
 
 _PARSED: dict[tuple[str, str], RobotConfig] = {}
 _TOP_KEYS = frozenset({'robot', 'description', 'system', 'parameter_set', 'parameters',
@@ -153,17 +158,18 @@ def config_dirs() -> list[Path]:
     """
     Return the directories searched for robot files, in order.
 
-    The directories of ``$GAIT_ROBOT_CONFIG_PATH`` come first, then the package's source tree
-    (``gait_bringup/config/robots`` beside the package, found through the symlink install) and
-    the installed share directory (``share/gait_bringup/config/robots`` of any prefix on
-    ``$AMENT_PREFIX_PATH``).
+    The directories of ``$GAIT_ROBOT_CONFIG_PATH`` come first, then gait_bringup's source
+    tree when this module runs from a source checkout (``ros2_ws/src/gait_bringup/config/
+    robots``, reached through the symlink install) and the installed share directory
+    (``share/gait_bringup/config/robots`` of any prefix on ``$AMENT_PREFIX_PATH``).
     """
     dirs: list[Path] = []
     for entry in os.environ.get(CONFIG_DIR_ENV, '').split(os.pathsep):
         if entry:
             dirs.append(Path(entry))
-    here = Path(__file__).resolve().parent
-    dirs.append(here.parent / 'config' / 'robots')
+    source_tree = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
+    if source_tree.is_dir():
+        dirs.append(source_tree)
     for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
         if prefix:
             dirs.append(Path(prefix) / 'share' / 'gait_bringup' / 'config' / 'robots')

@@ -11,6 +11,7 @@ from itertools import pairwise
 import math
 import queue
 import shutil
+import signal
 import threading
 import time
 
@@ -226,14 +227,20 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_hold
         still = [js for js in probe.joints if _sec(js.header.stamp) > end + 0.1]
         assert still and all(max(abs(v) for v in js.velocity) < 1e-9 for js in still)
         assert np.linalg.norm(after) > 1e-3
-        # Cancel mid-gait: the executor holds the commanded position.
-        handle = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi2', cycles=3,
-                            period=2.0)
-        time.sleep(2.5)
-        cancel = probe.on_spin_thread(handle.cancel_goal_async)
-        wait_until(cancel.done, 10, what='cancel answer')
-        result = probe.result(handle, wait_until, 10)
-        assert not result.success and 'canceled' in result.message
+        # Cancel mid-gait the way a user does, Ctrl-C in ``gaitctl execute``: the goal is
+        # canceled and the executor holds the commanded position.
+        running = len(probe.states)
+        client = spawn([shutil.which('gaitctl'), 'execute', 'sim_vi_snakeboard', 'KD_phi2',
+                        '--cycles', '3', '--period', '2.0'])
+        wait_until(lambda: any(s.mode == ExecutorState.MODE_RUNNING
+                               for s in list(probe.states)[running:]), 20,
+                   what='the gaitctl goal executing')
+        time.sleep(1.0)
+        client.signal(signal.SIGINT)
+        wait_until(lambda: not client.alive(), 20, what='gaitctl execute to end on Ctrl-C')
+        assert client.popen.returncode == 1, client.output()
+        assert 'canceling (the robot holds)' in client.output()
+        assert 'canceled' in client.output().split('canceling')[-1], client.output()
         wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_HOLDING, 5,
                    what='holding')
         time.sleep(0.3)

@@ -117,12 +117,21 @@ def _execute(args: argparse.Namespace) -> int:
 
             goal = fill_request(ExecuteGait.Goal(), args)
             send = client.send_goal_async(goal, feedback_callback=on_feedback)
-            executor.spin_until_future_complete(send, timeout_sec=30.0)
-            handle = send.result()
+            interrupted = False
+            try:
+                executor.spin_until_future_complete(send, timeout_sec=30.0)
+            except KeyboardInterrupt:  # before the answer: cancel once it is accepted
+                interrupted = True
+                executor.spin_until_future_complete(send, timeout_sec=5.0)
+            handle = send.result() if send.done() else None
             if handle is None or not handle.accepted:
+                if interrupted:
+                    raise GaitctlError('interrupted before the planner accepted the goal.')
                 raise GaitctlError('the planner rejected the goal (another one is running?).')
             result_future = handle.get_result_async()
             try:
+                if interrupted:
+                    raise KeyboardInterrupt
                 while not result_future.done():
                     executor.spin_once(timeout_sec=0.1)
             except KeyboardInterrupt:

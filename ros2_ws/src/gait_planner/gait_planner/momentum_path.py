@@ -31,6 +31,10 @@ __all__ = ['RESIDUAL_TOL', 'rho_on_steps']
 RESIDUAL_TOL = 1e-7
 
 
+#: Nodes of the 6-stage Gauss collocation on [0, 1] (Gauss-Legendre points).
+_GAUSS6 = 0.5 * (np.polynomial.legendre.leggauss(6)[0] + 1.0)
+
+
 @lru_cache(maxsize=4)
 def _collocation(s: int, theta: tuple[float, ...]) -> tuple[np.ndarray, ...]:
     """Gauss collocation: nodes c, matrix A, weights b, and W (rows: integrals to theta)."""
@@ -64,17 +68,20 @@ def rho_on_steps(model: Any, r_fn: Callable[[np.ndarray], np.ndarray],
     :param rho0: rho at edges[0], shape (p,).
     :returns: arrays of shape (p, N+1), (p, N, len(frac)), (N,).
     """
-    a, h = edges[:-1], np.diff(edges)
     if model.integrating_factor_exact is not False:
         return _quadrature(model, r_fn, rd_fn, edges, frac, rho0)
-    # Does the residual term matter along this path?  (sampled at the step midpoints)
-    mid = a + 0.5 * h
-    probe = mid[:: max(1, mid.size // 32)]
-    c_probe = model.momentum_residual(r_fn(probe), on_singular='nan')
-    finite = None if c_probe is None else np.abs(c_probe[np.isfinite(c_probe)])
+    # Does the residual term matter along this path?  c at the collocation nodes decides,
+    # and the collocation reuses it.
+    a, h = edges[:-1], np.diff(edges)
+    t = (a[:, None] + h[:, None] * _GAUSS6[None, :]).ravel()
+    r = r_fn(t)
+    coef = model.momentum_residual(r, on_singular='nan')
+    finite = None if coef is None else np.abs(coef[np.isfinite(coef)])
     if finite is None or finite.size == 0 or float(np.max(finite)) <= RESIDUAL_TOL:
         return _quadrature(model, r_fn, rd_fn, edges, frac, rho0)
-    return _collocated(model, r_fn, rd_fn, edges, frac, rho0)
+    if not np.all(np.isfinite(coef)):  # the model's own handling of singular shapes
+        coef = model.momentum_residual(r)
+    return _collocated(model, r, rd_fn(t), coef, h, frac, rho0)
 
 
 def _quadrature(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.ndarray,
@@ -101,16 +108,14 @@ def _quadrature(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.n
     return at_edges, inner, act
 
 
-def _collocated(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.ndarray,
+def _collocated(model: Any, r: np.ndarray, rd: np.ndarray, coef: np.ndarray, h: np.ndarray,
+                frac: np.ndarray,
                 rho0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    s = 6
-    a, h = edges[:-1], np.diff(edges)
-    c, A, b, W = _collocation(s, tuple(float(v) for v in frac))
-    t = (a[:, None] + h[:, None] * c[None, :]).ravel()
-    r, rd = r_fn(t), rd_fn(t)
+    """Gauss collocation on steps ``h`` from r, r_dot and c at their :data:`_GAUSS6` nodes."""
+    s = _GAUSS6.size
+    _, A, b, W = _collocation(s, tuple(float(v) for v in frac))
     S = np.asarray(model.Sigma(r))
     src = np.einsum('pijn,in,jn->pn', S, rd, rd)            # r_dot^T Sigma r_dot
-    coef = model.momentum_residual(r)
     beta = np.einsum('pin,in->pn', coef, rd)                 # c . r_dot
     if not np.all(np.isfinite(beta)):
         from gait_planner.errors import GaitError
@@ -119,7 +124,7 @@ def _collocated(model: Any, r_fn: Any, rd_fn: Any, edges: np.ndarray, frac: np.n
     if p != 1:
         from gait_planner.errors import GaitError
         raise GaitError('the residual momentum term is implemented for one momentum only.')
-    n = a.size
+    n = h.size
     src = src[0].reshape(n, s)
     beta = beta[0].reshape(n, s)
     # Stage equations: Y = rho_n 1 + h A (src + beta Y)  =>  (I - h A diag(beta)) Y = ...

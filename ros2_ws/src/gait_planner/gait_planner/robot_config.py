@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+import functools
 import math
 import os
 from pathlib import Path
@@ -161,23 +162,23 @@ def config_dirs() -> list[Path]:
     The directories of ``$GAIT_ROBOT_CONFIG_PATH`` come first, then gait_bringup's source
     tree when this module runs from a source checkout (``ros2_ws/src/gait_bringup/config/
     robots``, reached through the symlink install) and the installed share directory
-    (``share/gait_bringup/config/robots`` of any prefix on ``$AMENT_PREFIX_PATH``).
+    (``share/gait_bringup/config/robots`` of any prefix on ``$AMENT_PREFIX_PATH``). The list
+    is worked out once per value of the two variables (the planner resolves a robot id on
+    every request).
     """
-    dirs: list[Path] = []
-    for entry in os.environ.get(CONFIG_DIR_ENV, '').split(os.pathsep):
-        if entry:
-            dirs.append(Path(entry))
+    return list(_config_dirs(os.environ.get(CONFIG_DIR_ENV, ''),
+                             os.environ.get('AMENT_PREFIX_PATH', '')))
+
+
+@functools.lru_cache(maxsize=8)
+def _config_dirs(extra: str, prefixes: str) -> tuple[Path, ...]:
+    dirs: list[Path] = [Path(entry) for entry in extra.split(os.pathsep) if entry]
     source_tree = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
     if source_tree.is_dir():
         dirs.append(source_tree)
-    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
-        if prefix:
-            dirs.append(Path(prefix) / 'share' / 'gait_bringup' / 'config' / 'robots')
-    unique: list[Path] = []
-    for d in dirs:
-        if d not in unique:
-            unique.append(d)
-    return unique
+    dirs += [Path(prefix) / 'share' / 'gait_bringup' / 'config' / 'robots'
+             for prefix in prefixes.split(os.pathsep) if prefix]
+    return tuple(dict.fromkeys(dirs))
 
 
 def list_robots() -> list[str]:

@@ -461,15 +461,20 @@ def predict_motion(model: Any, t: np.ndarray, r: np.ndarray, *, r_dot: np.ndarra
     edges = np.concatenate([np.linspace(a, b, k + 1)[:-1] for a, b in itertools.pairwise(t)]
                            + [t[-1:]])
     a, h = edges[:-1], np.diff(edges)
+    sel = np.arange(0, edges.size, k)  # the edges that are sample times
     tn = (a[:, None] + h[:, None] * _C3[None, :]).ravel()
-    rn, rdn = spline(tn), dspline(tn)
-    xi = -np.einsum('ijn,jn->in', np.asarray(model.A(rn)), rdn)
+    # A and Gamma-bar at the Magnus nodes and at the samples, in one call each (the model's
+    # functions cost mostly per call, not per point).
+    nodes = np.concatenate([tn, t])
+    rn, rdn = spline(nodes), dspline(nodes)
+    xi_all = -np.einsum('ijn,jn->in', np.asarray(model.A(rn)), rdn)
     rho_edges = None
     if p:
         from gait_planner.momentum_path import rho_on_steps
         rho_edges, rho_in, _ = rho_on_steps(model, spline, dspline, edges, _C3, rho0v)
-        xi = xi + np.einsum('ipn,pn->in', np.asarray(model.Gamma_bar(rn)),
-                            rho_in.reshape(p, -1))
+        rho_all = np.concatenate([rho_in.reshape(p, -1), rho_edges[:, sel]], axis=1)
+        xi_all = xi_all + np.einsum('ipn,pn->in', np.asarray(model.Gamma_bar(rn)), rho_all)
+    xi, xi_s = xi_all[:, :tn.size], xi_all[:, tn.size:]
     xi3 = xi.T.reshape(a.size, 3, -1)
     steps = group.exp_matrix(magnus6_steps(group, xi3, h))
     mats = np.empty((a.size + 1, *steps.shape[1:]))
@@ -484,10 +489,5 @@ def predict_motion(model: Any, t: np.ndarray, r: np.ndarray, *, r_dot: np.ndarra
         g0a = np.asarray(g0, dtype=float)
         for i in group.angle_indices:
             coords[:, i] += 2 * math.pi * round((g0a[i] - coords[0, i]) / (2 * math.pi))
-    sel = np.arange(0, edges.size, k)
-    xi_s = -np.einsum('ijn,jn->in', np.asarray(model.A(spline(t))), dspline(t))
-    if p:
-        xi_s = xi_s + np.einsum('ipn,pn->in', np.asarray(model.Gamma_bar(spline(t))),
-                                rho_edges[:, sel])
     return Prediction(t, coords[sel], None if rho_edges is None else rho_edges[:, sel],
                       xi_s.T)

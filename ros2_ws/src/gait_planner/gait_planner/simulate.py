@@ -458,8 +458,9 @@ def predict_motion(model: Any, t: np.ndarray, r: np.ndarray, *, r_dot: np.ndarra
     rho0v = np.broadcast_to(np.asarray(rho0, dtype=float).ravel(), (p,)).copy() \
         if p else np.zeros(0)
     k = max(1, int(substeps))
-    edges = np.concatenate([np.linspace(a, b, k + 1)[:-1] for a, b in itertools.pairwise(t)]
-                           + [t[-1:]])
+    # k equal steps in every sample interval (the samples themselves are edges k apart)
+    split = (t[:-1, None] + np.diff(t)[:, None] * (np.arange(k) / k)[None, :]).ravel()
+    edges = np.concatenate([split, t[-1:]])
     a, h = edges[:-1], np.diff(edges)
     sel = np.arange(0, edges.size, k)  # the edges that are sample times
     tn = (a[:, None] + h[:, None] * _C3[None, :]).ravel()

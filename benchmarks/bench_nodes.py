@@ -119,12 +119,12 @@ def bench_plan(node: object, robots: list[str], calls: int) -> None:
 
 
 def _call(client: object, request: object, timeout: float = 30.0) -> object:
+    """Call and wait for the answer (the node spins on its own thread, see _spin)."""
+    done = threading.Event()
     future = client.call_async(request)
-    deadline = time.monotonic() + timeout
-    while not future.done():
-        if time.monotonic() > deadline:
-            raise RuntimeError('service call timed out')
-        time.sleep(0.0002)
+    future.add_done_callback(lambda _future: done.set())
+    if not done.wait(timeout):
+        raise RuntimeError('service call timed out')
     return future.result()
 
 

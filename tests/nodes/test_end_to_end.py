@@ -207,7 +207,7 @@ def _check_tracking(probe, traj, tol):
     return max(errors)
 
 
-def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_holds(
+def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_preempts_and_cancel_holds(
         spawn, ros_domain_id, rclpy_context, wait_until):
     from gait_interfaces.msg import ExecutorState
 
@@ -227,14 +227,22 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_and_cancel_hold
         still = [js for js in probe.joints if _sec(js.header.stamp) > end + 0.1]
         assert still and all(max(abs(v) for v in js.velocity) < 1e-9 for js in still)
         assert np.linalg.norm(after) > 1e-3
-        # Cancel mid-gait the way a user does, Ctrl-C in ``gaitctl execute``: the goal is
-        # canceled and the executor holds the commanded position.
-        running = len(probe.states)
-        client = spawn([shutil.which('gaitctl'), 'execute', 'sim_vi_snakeboard', 'KD_phi2',
+        # A new goal preempts the running one (the newest wins, as with
+        # joint_trajectory_controller): here ``gaitctl execute`` preempts the probe's goal.
+        first = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi2', cycles=3,
+                           period=2.0)
+        wait_until(lambda: probe.states and probe.states[-1].mode == ExecutorState.MODE_RUNNING
+                   and probe.states[-1].trajectory_id.endswith('-KD_phi2'), 20,
+                   what='the first goal running')
+        client = spawn([shutil.which('gaitctl'), 'execute', 'sim_vi_snakeboard', 'KD_phi1',
                         '--cycles', '3', '--period', '2.0'])
-        wait_until(lambda: any(s.mode == ExecutorState.MODE_RUNNING
-                               for s in list(probe.states)[running:]), 20,
-                   what='the gaitctl goal executing')
+        preempted = probe.result(first, wait_until, 20)
+        assert not preempted.success and 'preempted by a newer goal' in preempted.message
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_RUNNING
+                   and probe.states[-1].trajectory_id.endswith('-KD_phi1'), 20,
+                   what='the preempting goal running')
+        # Cancel it the way a user does, Ctrl-C in ``gaitctl execute``: the goal is canceled
+        # and the executor holds the commanded position.
         time.sleep(1.0)
         client.signal(signal.SIGINT)
         wait_until(lambda: not client.alive(), 20, what='gaitctl execute to end on Ctrl-C')

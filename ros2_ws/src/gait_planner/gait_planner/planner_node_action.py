@@ -6,7 +6,10 @@ stamp slightly in the future and a trajectory id (``header.frame_id``), then fol
 the executor's ``~/state`` until it completes. Feedback (about 5 Hz and at every cycle
 boundary) carries the cycle, the progress and the predicted and measured fiber pose (measured
 from ``/odom`` relative to the pose at the start, when odometry arrives). Cancel calls the
-executor's ``~/stop``: the robot holds where it is. One goal at a time; a second is rejected.
+executor's ``~/stop``: the robot holds where it is. One goal runs at a time and the newest
+wins, as with joint_trajectory_controller: a new goal preempts the running one, which stops
+the executor (the robot holds, as on cancel) and ends aborted, "preempted"; the new goal is
+then planned from the held joints.
 """
 
 from __future__ import annotations
@@ -36,6 +39,8 @@ START_LEAD = 0.2
 JOINT_STATE_TIMEOUT = 10.0
 #: Seconds to wait for the executor to take the trajectory.
 ACCEPT_TIMEOUT = 5.0
+#: Seconds a new goal waits for the goal it preempts to stop the executor and end.
+PREEMPT_TIMEOUT = 10.0
 
 
 class OdomHistory:
@@ -105,6 +110,8 @@ class ExecuteGaitServer:
         executor = str(node.get_parameter('executor').value)
         self._busy = threading.Lock()
         self._count = 0
+        self._newest = 0  # serial number of the newest goal: an older running one yields
+        self._newest_lock = threading.Lock()
         self._state: ExecutorState | None = None
         self._state_lock = threading.Lock()
         self.odom = OdomHistory()
@@ -137,10 +144,9 @@ class ExecuteGaitServer:
 
     # --- the action ---------------------------------------------------------------------
     def goal_callback(self, goal: ExecuteGait.Goal) -> GoalResponse:
-        """Accept a goal unless one is running."""
+        """Accept every goal; a running one is preempted when the new one executes."""
         if self._busy.locked():
-            self.node.get_logger().warning('execute_gait: a goal is running; rejected')
-            return GoalResponse.REJECT
+            self.node.get_logger().info('execute_gait: a new goal preempts the running one')
         return GoalResponse.ACCEPT
 
     def _fail(self, handle: Any, message: str, plan: Any = None) -> ExecuteGait.Result:
@@ -161,16 +167,27 @@ class ExecuteGaitServer:
 
     def execute_callback(self, handle: Any) -> ExecuteGait.Result:
         """Plan, publish, follow the executor and report; cancel stops and holds."""
-        if not self._busy.acquire(blocking=False):
-            return self._fail(handle, 'another goal is running')
+        with self._newest_lock:
+            self._newest += 1
+            serial = self._newest
+        if not self._busy.acquire(timeout=PREEMPT_TIMEOUT):
+            return self._fail(handle, f'the running goal did not yield within '
+                              f'{PREEMPT_TIMEOUT:g} s')
         try:
-            return self._execute(handle)
+            if serial != self._newest:
+                return self._preempted(handle, None, 'before it started')
+            return self._execute(handle, serial)
         except Exception as exc:  # the node must keep serving: report it
             return self._fail(handle, f'internal error: {exc!r}')
         finally:
             self._busy.release()
 
-    def _execute(self, handle: Any) -> ExecuteGait.Result:
+    def _preempted(self, handle: Any, plan: Any, where: str) -> ExecuteGait.Result:
+        held = self._stop_executor() if plan is not None else 'not started'
+        return self._fail(handle, f'preempted by a newer goal {where}; the executor holds: '
+                          f'{held}', plan)
+
+    def _execute(self, handle: Any, serial: int) -> ExecuteGait.Result:
         if not self.node.current_joints():
             self.node.make_plan_wait_joints(JOINT_STATE_TIMEOUT)
         if not self.node.current_joints():
@@ -205,7 +222,7 @@ class ExecuteGaitServer:
             if time.monotonic() > deadline:
                 return self._fail(handle, 'the executor did not take the trajectory within '
                                   f'{ACCEPT_TIMEOUT:g} s (is the executor running?)', plan)
-            if handle.is_cancel_requested:
+            if handle.is_cancel_requested or serial != self._newest:
                 break
             time.sleep(0.02)
         end = start + plan.duration
@@ -222,6 +239,8 @@ class ExecuteGaitServer:
                     f'the executor holds: {held}', fiber_coordinates=coords,
                     predicted_net_displacement=list(plan.net_displacement),
                     measured_net_displacement=self._measured(group, start, now) or [])
+            if serial != self._newest:
+                return self._preempted(handle, plan, f'at t = {max(0.0, now - start):.3f} s')
             state = self.state()
             elapsed = now - start
             cycle = min(plan.cycles, max(1, math.floor(

@@ -127,7 +127,7 @@ def _execute(args: argparse.Namespace) -> int:
             if handle is None or not handle.accepted:
                 if interrupted:
                     raise GaitctlError('interrupted before the planner accepted the goal.')
-                raise GaitctlError('the planner rejected the goal (another one is running?).')
+                raise GaitctlError('the planner rejected the goal.')
             result_future = handle.get_result_async()
             try:
                 if interrupted:

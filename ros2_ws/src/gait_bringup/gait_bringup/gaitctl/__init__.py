@@ -11,42 +11,29 @@ taking the parsed arguments and returning the process exit code.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import importlib
-import os
 import sys
 
-__all__ = ['COMMAND_MODULES', 'build_parser', 'main']
+from gait_planner.cli import dispatch
+
+__all__ = ['COMMAND_MODULES', 'DASH_VALUE_OPTIONS', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitctl --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = ('run', 'up', 'list', 'plan', 'execute', 'control', 'demo',
                                     'record', 'replay', 'bag', 'analyze', 'emulate')
 
+#: Options whose value may start with '-': ``--direction -theta``, ``--expr -0.5*sin(t)``.
+DASH_VALUE_OPTIONS = ('--direction', '--expr')
+
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser with every verb registered."""
-    parser = argparse.ArgumentParser(
-        prog='gaitctl', description='Command line of the running gait suite.')
-    sub = parser.add_subparsers(dest='verb', metavar='VERB')
-    sub.required = True
-    for name in COMMAND_MODULES:
-        module = importlib.import_module(f'{__name__}.{name}')
-        module.register(sub)
-    return parser
+    return dispatch.build_parser('gaitctl', 'Command line of the running gait suite.',
+                                 __name__, COMMAND_MODULES)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run gaitctl; return the exit code (2 for usage errors)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except KeyboardInterrupt:
-        return 130
-    except BrokenPipeError:  # `gaitctl bag info DIR | head`: the reader left, not an error
-        with contextlib.suppress(OSError):
-            sys.stdout = open(os.devnull, 'w')  # noqa: SIM115 (no flush error at exit)
-        return 0
+    return dispatch.run(build_parser(), argv, DASH_VALUE_OPTIONS)
 
 
 if __name__ == '__main__':

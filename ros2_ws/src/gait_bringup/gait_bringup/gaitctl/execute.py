@@ -84,6 +84,17 @@ def _wait(proc: subprocess.Popen[bytes], timeout: float) -> bool:
     return True
 
 
+def _spin_until(executor: Any, future: Any, timeout: float | None) -> bool:
+    """Spin until ``future`` is done or ``timeout`` s pass; False on Ctrl-C."""
+    deadline = None if timeout is None else time.monotonic() + timeout
+    try:
+        while not future.done() and (deadline is None or time.monotonic() < deadline):
+            executor.spin_once(timeout_sec=0.1)
+    except KeyboardInterrupt:
+        return False
+    return True
+
+
 def _execute(args: argparse.Namespace) -> int:
     """Send the goal, print feedback as a progress bar, print the result."""
     from gait_interfaces.action import ExecuteGait
@@ -117,30 +128,20 @@ def _execute(args: argparse.Namespace) -> int:
 
             goal = fill_request(ExecuteGait.Goal(), args)
             send = client.send_goal_async(goal, feedback_callback=on_feedback)
-            interrupted = False
-            try:
-                executor.spin_until_future_complete(send, timeout_sec=30.0)
-            except KeyboardInterrupt:  # before the answer: cancel once it is accepted
-                interrupted = True
-                executor.spin_until_future_complete(send, timeout_sec=5.0)
+            # Ctrl-C before the answer still cancels the goal once it is accepted.
+            interrupted = not _spin_until(executor, send, 30.0)
+            if interrupted:
+                _spin_until(executor, send, 5.0)
             handle = send.result() if send.done() else None
             if handle is None or not handle.accepted:
                 if interrupted:
                     raise GaitctlError('interrupted before the planner accepted the goal.')
                 raise GaitctlError('the planner rejected the goal.')
             result_future = handle.get_result_async()
-            try:
-                if interrupted:
-                    raise KeyboardInterrupt
-                while not result_future.done():
-                    executor.spin_once(timeout_sec=0.1)
-            except KeyboardInterrupt:
+            if interrupted or not _spin_until(executor, result_future, None):
                 print('\ngaitctl execute: canceling (the robot holds)...', file=sys.stderr)
-                cancel = handle.cancel_goal_async()
-                executor.spin_until_future_complete(cancel, timeout_sec=5.0)
-                deadline = time.monotonic() + 10.0
-                while not result_future.done() and time.monotonic() < deadline:
-                    executor.spin_once(timeout_sec=0.1)
+                _spin_until(executor, handle.cancel_goal_async(), 5.0)
+                _spin_until(executor, result_future, 10.0)
             if interactive and last_line[0]:
                 print(file=stream)
             executor.remove_node(node)

@@ -183,9 +183,11 @@ class ExecuteGaitServer:
             self._busy.release()
 
     def _preempted(self, handle: Any, plan: Any, where: str) -> ExecuteGait.Result:
-        held = self._stop_executor() if plan is not None else 'not started'
-        return self._fail(handle, f'preempted by a newer goal {where}; the executor holds: '
-                          f'{held}', plan)
+        """Abort a goal a newer one replaces; a started one first stops the executor."""
+        message = f'preempted by a newer goal {where}'
+        if plan is not None:
+            message += f'; the executor holds: {self._stop_executor()}'
+        return self._fail(handle, message, plan)
 
     def _execute(self, handle: Any, serial: int) -> ExecuteGait.Result:
         if not self.node.current_joints():

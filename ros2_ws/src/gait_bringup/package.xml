@@ -16,11 +16,11 @@
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>trajectory_msgs</depend>
-  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-yaml</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 
   <export>

@@ -9,12 +9,14 @@
 
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
+  <depend>rcl_interfaces</depend>
   <depend>gait_planner</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>builtin_interfaces</depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -9,7 +9,10 @@
 
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
+  <depend>rcl_interfaces</depend>
+  <depend>builtin_interfaces</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>trajectory_msgs</depend>

@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
+  <depend>rcl_interfaces</depend>
   <depend>gait_planner</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>

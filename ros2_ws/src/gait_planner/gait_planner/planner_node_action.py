@@ -170,9 +170,15 @@ class ExecuteGaitServer:
         with self._newest_lock:
             self._newest += 1
             serial = self._newest
-        if not self._busy.acquire(timeout=PREEMPT_TIMEOUT):
-            return self._fail(handle, f'the running goal did not yield within '
-                              f'{PREEMPT_TIMEOUT:g} s')
+        # Wait for the running goal to yield; a newer goal arriving meanwhile supersedes this
+        # one at once (the lock is not fair, so that is checked while waiting).
+        deadline = time.monotonic() + PREEMPT_TIMEOUT
+        while not self._busy.acquire(timeout=0.02):
+            if serial != self._newest:
+                return self._preempted(handle, None, 'before it started')
+            if time.monotonic() > deadline:
+                return self._fail(handle, f'the running goal did not yield within '
+                                  f'{PREEMPT_TIMEOUT:g} s')
         try:
             if serial != self._newest:
                 return self._preempted(handle, None, 'before it started')

@@ -26,14 +26,8 @@ class _Handle:
         self.aborted = True
 
 
-def _wait_for(condition, what, timeout=5.0):
-    deadline = time.monotonic() + timeout
-    while not condition():
-        assert time.monotonic() < deadline, f'timed out waiting for {what}'
-        time.sleep(0.005)
-
-
-def test_a_running_goal_yields_and_a_superseded_waiting_goal_never_starts(rclpy_context):
+def test_a_running_goal_yields_and_a_superseded_waiting_goal_never_starts(rclpy_context,
+                                                                          wait_until):
     import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
 
@@ -60,9 +54,9 @@ def test_a_running_goal_yields_and_a_superseded_waiting_goal_never_starts(rclpy_
 
     try:
         submit('a')
-        _wait_for(lambda: started == ['a'], 'goal a to start')
+        wait_until(lambda: started == ['a'], 5.0, what='goal a to start')
         submit('b')
-        _wait_for(lambda: server._newest == 2, 'goal b to arrive')
+        wait_until(lambda: server._newest == 2, 5.0, what='goal b to arrive')
         submit('c')
         # b is superseded by c while a still holds the server: it ends at once, unstarted.
         threads['b'].join(5.0)
@@ -75,12 +69,12 @@ def test_a_running_goal_yields_and_a_superseded_waiting_goal_never_starts(rclpy_
         threads['a'].join(5.0)
         assert results['a'][0].aborted
         assert results['a'][1].message == 'preempted by a newer goal while running'
-        _wait_for(lambda: started == ['a', 'c'], 'goal c to start')
+        wait_until(lambda: started == ['a', 'c'], 5.0, what='goal c to start')
         # A fourth goal ends c the same way and runs.
         submit('d')
         threads['c'].join(5.0)
         assert results['c'][1].message == 'preempted by a newer goal while running'
-        _wait_for(lambda: started == ['a', 'c', 'd'], 'goal d to start')
+        wait_until(lambda: started == ['a', 'c', 'd'], 5.0, what='goal d to start')
     finally:
         let_a_go.set()
         server._newest += 1  # ends whichever stand-in still runs

@@ -121,6 +121,11 @@ class PlannerNode(Node):
         with self._lock:
             return dict(self._joint_state)
 
+    def forget_joints(self) -> None:
+        """Drop the known joint positions (the serial link is lost: they are stale)."""
+        with self._lock:
+            self._joint_state.clear()
+
     def list_gaits_callback(self, request: ListGaits.Request,
                             response: ListGaits.Response) -> ListGaits.Response:
         """Answer ~/list_gaits: systems, robots and the gaits of a robot's or system's model."""

@@ -24,6 +24,7 @@ from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_planner.lie import group_by_name
+from gait_planner.planner_node_link import LinkWatch
 from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -115,6 +116,9 @@ class ExecuteGaitServer:
         self._state: ExecutorState | None = None
         self._state_lock = threading.Lock()
         self.odom = OdomHistory()
+        # A lost serial link refuses and aborts goals; the joints known before are forgotten.
+        self.link_watch = LinkWatch(node, callback_group=callback_group,
+                                    on_lost=getattr(node, 'forget_joints', None))
         node.create_subscription(ExecutorState, f'{executor}/state', self._state_callback, 10,
                                  callback_group=callback_group)
         node.create_subscription(Odometry, '/odom', self._odom_callback, 50,
@@ -196,6 +200,9 @@ class ExecuteGaitServer:
         return self._fail(handle, message, plan)
 
     def _execute(self, handle: Any, serial: int) -> ExecuteGait.Result:
+        if lost := self.link_watch.problem():
+            return self._fail(handle, f'{lost}; not starting (the bridge reconnects when the '
+                              'port is back)')
         if not self.node.current_joints():
             self.node.make_plan_wait_joints(JOINT_STATE_TIMEOUT)
         if not self.node.current_joints():
@@ -249,6 +256,9 @@ class ExecuteGaitServer:
                     measured_net_displacement=self._measured(group, start, now) or [])
             if serial != self._newest:
                 return self._preempted(handle, plan, f'at t = {max(0.0, now - start):.3f} s')
+            if lost := self.link_watch.problem():
+                return self._fail(handle, f'{lost}; the executor holds: '
+                                  f'{self._stop_executor()}', plan)
             state = self.state()
             elapsed = now - start
             cycle = min(plan.cycles, max(1, math.floor(

@@ -8,13 +8,19 @@ motors; *cleanup* closes the port. With ``autostart`` (default true) the node co
 activates itself at start, so ``gaitctl up ROBOT`` only has to start it.
 
 Topics: subscribes ``/joint_commands`` (sensor_msgs/JointState, keep-last 1); publishes
-``/joint_states`` (``header.frame_id`` is ``measured`` when the positions come from the
-controller's read-back, ``commanded`` when they are the last command because no read-back is
-fresh) and ``/diagnostics`` (link up/down, controller, error counters, read-back rate, CRC
-errors, watchdog). Service ``~/estop`` (std_srvs/Trigger): hold/brake now and ignore commands
-until the node is deactivated and activated again. Watchdog: no command for the robot's
-``hardware.command_timeout`` -> hold / brake. No protocol bytes live here
-(see :mod:`servo_bridge.drivers`, :mod:`servo_bridge.transport`).
+``/joint_states`` only while the link is up and the controller answers: ``header.frame_id``
+is ``measured`` when the positions are the controller's read-back, ``commanded`` when they are
+the last command written because no read-back is fresh (an estimate, given only after the
+controller has answered a read-back on the current connection). While the link is lost
+nothing is published: a consumer takes any JointState as the robot's state, so stale or
+echoed positions must not look like one. ``/diagnostics`` carries the link (up/down,
+controller, error counters, read-back rate, CRC errors, watchdog, ``joint_states_source``
+``measured``/``commanded``/``none``); a lost link and its return are also logged (WARN / INFO,
+naming the port) and published on ``/diagnostics`` at once. Service ``~/estop``
+(std_srvs/Trigger): hold/brake now and ignore commands until the node is deactivated and
+activated again. Watchdog: no command for the robot's ``hardware.command_timeout`` -> hold /
+brake. No protocol bytes live here (see :mod:`servo_bridge.drivers`,
+:mod:`servo_bridge.transport`).
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from gait_planner.planner_node_link import LINK_STATUS_NAME
 from gait_planner.robot_config import load_robot
 from gait_planner.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
@@ -36,7 +43,7 @@ from std_srvs.srv import Trigger
 from .drivers import make_driver
 from .hardware_config import HardwareConfig, HardwareConfigError, parse_hardware
 from .mapping import JointLimit, MotionLimiter
-from .transport import ControllerLink, SerialTransport
+from .transport import ControllerLink, LinkStatus, SerialTransport
 
 __all__ = ['BridgeNode', 'RobotSetup', 'load_setup', 'main']
 
@@ -84,6 +91,8 @@ class BridgeNode(LifecycleNode):
         self._index: dict[str, int] = {}
         self._commands = 0
         self._rejected = 0
+        self._usable = False  # the link is up and the controller answers (last seen)
+        self._usable_since = 0.0  # monotonic time it was last seen becoming usable
         self._sub: Any = None
         self._states_pub: Any = None
         self._states_timer: Any = None
@@ -135,6 +144,7 @@ class BridgeNode(LifecycleNode):
             return self._fail(f'configure failed: hardware.port: the {hw.protocol} controller '
                               f'on {hw.port!r} did not answer ({status.last_error or "no reply"})')
         self.setup, self.link, self.error = setup, link, ''
+        self._usable, self._usable_since = True, time.monotonic()
         self._index = {name: i for i, name in enumerate(setup.joint_names)}
         qos = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          reliability=ReliabilityPolicy.BEST_EFFORT)
@@ -219,26 +229,62 @@ class BridgeNode(LifecycleNode):
         self.link.submit([float(p) for p in positions if p is not None], velocities)
 
     def states_callback(self) -> None:
-        """Publish ``/joint_states``: measured if read-back is fresh, else commanded."""
+        """Publish ``/joint_states`` (measured, else commanded) while the link is usable."""
         if self.link is None or self.setup is None or self._states_pub is None:
             return
         status = self.link.status()
+        self._check_link(status)
+        source = self._joint_source(status)
+        if source == 'none':
+            return
         msg = JointState()
         msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.frame_id = source
         msg.name = list(self.setup.joint_names)
-        fresh = (status.measured is not None and time.monotonic() - status.measured_stamp
-                 < 3.0 / self.setup.hardware.readback_hz)
-        if fresh and status.measured is not None:
-            msg.header.frame_id = 'measured'
+        if source == 'measured' and status.measured is not None:
             msg.position = list(status.measured.positions)
             if status.measured.velocities is not None:
                 msg.velocity = list(status.measured.velocities)
         elif status.commanded is not None:
-            msg.header.frame_id = 'commanded'
             msg.position = list(status.commanded)
-        else:
-            return
         self._states_pub.publish(msg)
+
+    def _joint_source(self, status: LinkStatus) -> str:
+        """
+        Return what ``/joint_states`` may carry now: ``measured``, ``commanded`` or ``none``.
+
+        ``none`` while the link is down or the controller does not answer, and after a
+        (re)connection until the controller has answered a read-back: the last command, or
+        a read-back of the previous connection, is then no estimate of the robot's state.
+        """
+        assert self.setup is not None
+        if (not (status.link_up and status.answering) or status.measured is None
+                or status.measured_stamp < self._usable_since):
+            return 'none'
+        if time.monotonic() - status.measured_stamp < 3.0 / self.setup.hardware.readback_hz:
+            return 'measured'
+        return 'commanded' if status.commanded is not None else 'none'
+
+    def _check_link(self, status: LinkStatus) -> None:
+        """Log a lost link and its return (naming the port); publish the change at once."""
+        assert self.setup is not None
+        usable = status.link_up and status.answering
+        if usable == self._usable:
+            return
+        self._usable = usable
+        hw = self.setup.hardware
+        if usable:
+            self._usable_since = time.monotonic()
+            self.get_logger().info(
+                f'serial link back on {hw.port}: {status.controller} answers again; '
+                '/joint_states resumes')
+        else:
+            why = (status.lost_error or status.last_error or 'port closed') \
+                if not status.link_up else 'the controller stopped answering'
+            self.get_logger().warning(
+                f'serial link lost on {hw.port}: {why}; /joint_states stops until it is back '
+                '(reconnecting)')
+        self.diagnostics_callback()
 
     def estop_callback(self, request: Trigger.Request,
                        response: Trigger.Response) -> Trigger.Response:
@@ -257,7 +303,7 @@ class BridgeNode(LifecycleNode):
     def diagnostics_callback(self) -> None:
         """Publish the link's state and counters on ``/diagnostics``."""
         status_msg = DiagnosticStatus()
-        status_msg.name = 'servo_bridge: serial link'
+        status_msg.name = LINK_STATUS_NAME
         status_msg.hardware_id = ''
         values: dict[str, str] = {'lifecycle': self._state_label()}
         if self.link is None or self.setup is None:
@@ -268,11 +314,10 @@ class BridgeNode(LifecycleNode):
             hw = self.setup.hardware
             st = self.link.status()
             status_msg.hardware_id = f'{hw.protocol}:{hw.port}'
-            fresh = (st.measured is not None
-                     and time.monotonic() - st.measured_stamp < 3.0 / hw.readback_hz)
             if not st.link_up:
                 status_msg.level = DiagnosticStatus.ERROR
-                status_msg.message = f'link down: {st.last_error or "reconnecting"}'
+                status_msg.message = 'link down: ' + (st.lost_error or st.last_error
+                                                      or 'reconnecting')
             elif not st.answering:
                 status_msg.level = DiagnosticStatus.ERROR
                 status_msg.message = 'controller not answering'
@@ -292,7 +337,7 @@ class BridgeNode(LifecycleNode):
                 'controller': st.controller, 'robot': self.setup.robot,
                 'protocol': hw.protocol, 'port': hw.port, 'baud': str(hw.baud),
                 'calibrated': str(hw.calibrated).lower(),
-                'joint_states_source': 'measured' if fresh else 'commanded',
+                'joint_states_source': self._joint_source(st),
                 'streaming': str(st.streaming).lower(), 'estop': str(st.estopped).lower(),
                 'watchdog_tripped': str(st.watchdog_tripped).lower(),
                 'watchdog_trips': str(st.watchdog_trips),

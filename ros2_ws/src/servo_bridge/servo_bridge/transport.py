@@ -90,6 +90,7 @@ class SerialTransport:
         self._next_attempt = 0.0
         self.ever_opened = False
         self.last_error = ''
+        self.lost_error = ''  # the error that closed the port last (last_error moves on)
         self.stats = TransportStats()
 
     # --- lifecycle ----------------------------------------------------------------------
@@ -163,7 +164,7 @@ class SerialTransport:
 
     def _lost(self, exc: BaseException, what: str) -> TransportError:
         self.stats.disconnects += 1
-        self.last_error = f'{what} failed on {self.url}: {exc}'
+        self.last_error = self.lost_error = f'{what} failed on {self.url}: {exc}'
         self.close()
         self._next_attempt = 0.0
         return TransportError(self.last_error, 'lost')
@@ -317,6 +318,8 @@ class LinkStatus:
     watchdog_trips: int
     device_crc_errors: int
     stats: TransportStats = field(default_factory=TransportStats)
+    #: The error that took the port down last ('' if it never went down).
+    lost_error: str = ''
 
 
 class ControllerLink:
@@ -441,7 +444,7 @@ class ControllerLink:
                 commanded=self._commanded, measured=self._measured,
                 measured_stamp=self._measured_stamp, readback_rate=rate,
                 watchdog_trips=self._watchdog_trips, device_crc_errors=self._device_crc,
-                stats=replace(self.transport.stats))
+                stats=replace(self.transport.stats), lost_error=self.transport.lost_error)
 
     # --- the thread ---------------------------------------------------------------------
     def _event(self, text: str) -> None:

@@ -30,7 +30,7 @@ class BridgeProbe:
         self._JointState = JointState
         self.commands = self.node.create_publisher(JointState, '/joint_commands', 10)
         self.states: list[tuple[float, Any]] = []
-        self.diagnostics: list[tuple[float, Any]] = []
+        self.diagnostics: list[tuple[float, Any, float]] = []  # (received, status, stamp)
         self.lock = threading.Lock()
         self.node.create_subscription(JointState, '/joint_states', self._on_state, 50)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
@@ -52,10 +52,11 @@ class BridgeProbe:
             self.states.append((time.monotonic(), msg))
 
     def _on_diag(self, msg: Any) -> None:
+        stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         for status in msg.status:
             if status.name.startswith('servo_bridge'):
                 with self.lock:
-                    self.diagnostics.append((time.monotonic(), status))
+                    self.diagnostics.append((time.monotonic(), status, stamp))
 
     def close(self) -> None:
         """Stop spinning and destroy the node."""
@@ -97,6 +98,21 @@ class BridgeProbe:
                               if isinstance(status.level, bytes) else int(status.level))
         values['message'] = status.message
         return values
+
+    def diag_stamp(self, key: str, value: str, after: float = 0.0) -> float | None:
+        """Return the bridge's stamp (s) of its first diagnostic with ``key == value``."""
+        with self.lock:
+            for _, status, stamp in self.diagnostics:
+                if stamp > after and any(kv.key == key and kv.value == value
+                                         for kv in status.values):
+                    return stamp
+        return None
+
+    def states_stamped_between(self, start: float, end: float) -> list[Any]:
+        """Return the /joint_states stamped (by the bridge's clock) in [start, end]."""
+        with self.lock:
+            return [m for _, m in self.states
+                    if start <= m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec <= end]
 
     def last_state(self) -> Any:
         """Return the last /joint_states message (or None)."""

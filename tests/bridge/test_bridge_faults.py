@@ -102,6 +102,43 @@ def test_vanishing_port_and_corrupted_replies(tmp_path, ros_process, probe, wait
         assert bridge.alive()
 
 
+def test_a_mute_controller_stops_joint_states_until_it_answers_again(tmp_path, ros_process,
+                                                                    probe, wait_until):
+    port = tmp_path / 'maestro-port'
+    with MaestroEmulator(link=port) as emu:
+        bridge = _start(ros_process, probe, wait_until, emu)
+        probe.stream(0.4, lambda t: [0.2, 0.0])
+        wait_until(lambda: probe.last_state() is not None
+                   and probe.last_state().header.frame_id == 'measured', 5,
+                   what='measured joint states')
+        # The port stays open but the controller stops answering (powered off, say).
+        emu.faults.mute = True
+        probe.stream(1.0, lambda t: [0.25, 0.0])
+        wait_until(lambda: probe.last_diag().get('answering') == 'false', 10,
+                   what='not answering on /diagnostics')
+        assert probe.last_diag()['link'] == 'up'
+        assert probe.last_diag()['joint_states_source'] == 'none'
+        wait_until(lambda: f'serial link lost on {port}: the controller stopped answering'
+                   in bridge.output(), 10, what='the loss in the log')
+        emu.faults.mute = False
+        probe.stream(1.0, lambda t: [0.25, 0.0])
+        wait_until(lambda: probe.last_diag().get('answering') == 'true', 10,
+                   what='answering again')
+        wait_until(lambda: f'serial link back on {port}' in bridge.output(), 10,
+                   what='the return in the log')
+        # Nothing stamped between the first 'not answering' and the next 'answering'
+        # diagnostic (the bridge's clock) posed as the robot's state; then measured again.
+        mute = probe.diag_stamp('answering', 'false')
+        back = probe.diag_stamp('answering', 'true', after=mute)
+        during = [m.header.frame_id for m in probe.states_stamped_between(mute, back)]
+        assert during == [], f'{len(during)} /joint_states while mute: {during[:3]}'
+        wait_until(lambda: probe.last_state().header.frame_id == 'measured'
+                   and probe.last_state().header.stamp.sec + 1e-9
+                   * probe.last_state().header.stamp.nanosec > back, 5,
+                   what='measured joint states again')
+        assert bridge.alive()
+
+
 def test_sigterm_while_streaming_holds_the_servos_and_exits_cleanly(tmp_path, ros_process,
                                                                    probe, wait_until):
     import signal

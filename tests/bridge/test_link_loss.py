@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import shutil
 import signal
-import threading
 
 import pytest
 
@@ -27,17 +26,8 @@ def _sec(stamp) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def _link(array) -> str:
-    """Return the bridge's ``link`` value in a DiagnosticArray ('' when it has none)."""
-    for status in array.status:
-        if status.name.startswith('servo_bridge'):
-            return {kv.key: kv.value for kv in status.values}.get('link', '')
-    return ''
-
-
 def test_a_lost_link_aborts_the_goal_silences_joint_states_and_is_reported(
         tmp_path, spawn, probe, wait_until):
-    from diagnostic_msgs.msg import DiagnosticArray
     from gait_interfaces.msg import ExecutorState
 
     gaitctl = shutil.which('gaitctl')
@@ -53,15 +43,6 @@ def test_a_lost_link_aborts_the_goal_silences_joint_states_and_is_reported(
         return spawn([gaitctl, 'execute', ROBOT, 'phi1', '--cycles', str(cycles),
                       '--period', '3.0'])
 
-    # The bridge's /diagnostics with their stamps (the bridge's clock, as /joint_states').
-    arrays: list = []
-    lock = threading.Lock()
-
-    def on_diag(msg) -> None:
-        with lock:
-            arrays.append(msg)
-
-    probe.node.create_subscription(DiagnosticArray, '/diagnostics', on_diag, 50)
     executor_states: list = []
     probe.node.create_subscription(ExecutorState, '/gait_executor/state',
                                    executor_states.append, 10)
@@ -107,13 +88,9 @@ def test_a_lost_link_aborts_the_goal_silences_joint_states_and_is_reported(
 
     # No /joint_states was stamped between the first 'down' and the next 'up' diagnostic
     # (both from the bridge's clock): nothing posed as the robot's state while it was lost.
-    with lock:
-        links = [(_sec(a.header.stamp), _link(a)) for a in arrays]
-    down = next(t for t, link in links if link == 'down')
-    back = next(t for t, link in links if link == 'up' and t > down)
-    with probe.lock:
-        states = [m for _, m in probe.states]
-    during = [m.header.frame_id for m in states if down <= _sec(m.header.stamp) <= back]
+    down = probe.diag_stamp('link', 'down')
+    back = probe.diag_stamp('link', 'up', after=down)
+    during = [m.header.frame_id for m in probe.states_stamped_between(down, back)]
     assert during == [], f'{len(during)} /joint_states while the link was down: {during[:3]}'
     wait_until(lambda: any(m.header.frame_id == 'measured' and _sec(m.header.stamp) > back
                            for _, m in list(probe.states)), 10,

@@ -21,8 +21,8 @@ import numpy as np
 
 from gait_planner.planning_approach import (
     approach, departure, JointSpec, quintic, shortest_period)
-from gait_planner.planning_records import (GaitListing, GaitSummary, Plan, PlanError,
-                                           PlannerOverrides, PlanRequest)
+from gait_planner.planning_records import (GaitListing, GaitSummary, MeasuredMotion, Plan,
+                                           PlanError, PlannerOverrides, PlanRequest)
 from gait_planner.planning_select import (choose_direction, core_module, known_robots,
                                           known_systems, list_gaits, resolve, select_gait,
                                           simulate_cycle, target_model, unit_grid, warm_up)
@@ -30,12 +30,15 @@ from gait_planner.planning_select import (choose_direction, core_module, known_r
 __all__ = [
     'MAX_AMPLITUDE_SCALE',
     'MAX_KNOTS',
+    'VELOCITY_TOL',
     'GaitListing',
     'GaitSummary',
+    'MeasuredMotion',
     'Plan',
     'PlanError',
     'PlanRequest',
     'PlannerOverrides',
+    'body_velocity_from_twist',
     'choose_direction',
     'known_robots',
     'known_systems',
@@ -50,6 +53,8 @@ MAX_AMPLITUDE_SCALE = 10.0
 MAX_KNOTS = 200_000
 #: Largest spacing (s) of the prediction grid.
 _PREDICTION_SPACING = 0.06
+#: A measured or predicted body velocity below this norm (m/s, rad/s) counts as rest.
+VELOCITY_TOL = 1e-3
 
 
 class _Timed:
@@ -105,6 +110,85 @@ def _check_singular_path(model: Any, t: np.ndarray, r: np.ndarray, what: str) ->
     return float(np.min(np.abs(sv)))
 
 
+def body_velocity_from_twist(group: str, twist: Any) -> np.ndarray:
+    """
+    Return the body velocity xi of a fiber group from a body-frame twist.
+
+    :param group: 'SE(2)', 'SO(2)' or 'SO(3)'.
+    :param twist: ``(vx, vy, vz, wx, wy, wz)`` in the body frame (nav_msgs/Odometry).
+    :returns: xi in the group's algebra coordinates: SE(2) ``(vx, vy, wz)``, SO(2) ``(wz,)``,
+        SO(3) ``(wx, wy, wz)`` (``R_dot = R hat(xi)``).
+    :raises PlanError: on a twist that is not six finite numbers or an unknown group.
+    """
+    tw = np.asarray(twist, dtype=float).ravel()
+    if tw.size != 6 or not np.all(np.isfinite(tw)):
+        raise PlanError('the measured twist must be six finite numbers.')
+    index = {'SE(2)': [0, 1, 5], 'SO(2)': [5], 'SO(3)': [3, 4, 5]}.get(group)
+    if index is None:
+        raise PlanError(f'no body velocity for the fiber group {group!r}.')
+    return tw[index]
+
+
+def _vector(values: Any) -> str:
+    return '[' + ', '.join(f'{float(v):.4g}' for v in np.ravel(values)) + ']'
+
+
+def _initial_momentum(model: Any, joints: JointSpec, q0: np.ndarray | None,
+                      motion: MeasuredMotion | None, notes: list[str]) -> np.ndarray:
+    """
+    Return the scaled momentum rho0 the prediction starts from; note how it was found.
+
+    From the measured body velocity and joint state by eq. 5.9 (``simulate.
+    momentum_from_velocity``); zero, and said so, when no twist or joint state is measured.
+    A measured velocity the model cannot explain (a body moving although its system has no
+    momentum, for one) is reported, not hidden.
+    """
+    p = int(model.l - model.k) if model.has_momentum else 0
+    rho0 = np.zeros(p)
+    if motion is None or motion.twist is None or q0 is None:
+        if p:
+            if motion is None:
+                why = 'no measured body velocity'
+            else:
+                why = motion.missing if motion.twist is None else 'no joint state'
+            notes.append(f'{why}: the initial momentum is assumed zero (start at rest)')
+        return rho0
+    xi = body_velocity_from_twist(model.group.name, motion.twist)
+    qdot = np.array([float(motion.joint_velocities.get(n, 0.0)) for n in joints.names])
+    if not np.all(np.isfinite(qdot)):
+        raise PlanError('the measured joint velocities are not finite.')
+    r = joints.to_base(q0[:, None])[:, 0]
+    rho, unexplained = core_module('gait_planner.simulate').momentum_from_velocity(
+        model, r, qdot / joints.gain, xi)
+    if np.linalg.norm(unexplained) > VELOCITY_TOL + 0.01 * np.linalg.norm(xi):
+        if p:
+            notes.append(f'model violated: the measured body velocity {_vector(xi)} is not '
+                         f'-A r_dot + Gamma_bar rho for any rho (unexplained '
+                         f'{_vector(unexplained)}); the prediction starts from the best fit')
+        else:
+            notes.append(f'model violated: the body moves at {_vector(xi)}, but the '
+                         f'{model.system_type.replace("_", " ")} model has no momentum '
+                         f'(unexplained {_vector(unexplained)}); the prediction assumes none')
+    if np.linalg.norm(qdot) > VELOCITY_TOL:
+        notes.append(f'the joints were moving ({_vector(qdot)}) when planned: the approach '
+                     'assumes they are at rest')
+    if p:
+        rho0 = rho
+        notes.append(f'initial momentum rho = {_vector(rho)} from the measured body velocity '
+                     f'{_vector(xi)}')
+    return rho0
+
+
+def _glide(group: str, xi: np.ndarray, rho: np.ndarray | None) -> str:
+    """Return how the body keeps moving after the trajectory ('' when it comes to rest)."""
+    if rho is None or np.linalg.norm(xi) <= VELOCITY_TOL:
+        return ''
+    speed = (f'{math.hypot(xi[0], xi[1]):.3f} m/s and {abs(xi[2]):.3f} rad/s'
+             if group == 'SE(2)' else f'{float(np.linalg.norm(xi)):.3f} rad/s')
+    return (f'the body keeps gliding at {speed} after the joints rest (predicted momentum '
+            f'rho = {_vector(rho)}; no friction in the model)')
+
+
 def _number(value: float, name: str) -> float:
     value = float(value)
     if not math.isfinite(value):
@@ -113,7 +197,8 @@ def _number(value: float, name: str) -> float:
 
 
 def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None = None,
-              overrides: PlannerOverrides | None = None) -> Plan:
+              overrides: PlannerOverrides | None = None,
+              motion: MeasuredMotion | None = None) -> Plan:
     """
     Plan a request: validate it, sample the gait into knots, prepend the approach, predict.
 
@@ -121,12 +206,15 @@ def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None =
     :param current_joints: measured joint positions by name (the approach starts there; when
         unknown the approach starts at the gait's start, at rest).
     :param overrides: the node's parameters.
+    :param motion: the measured body twist and joint velocities: the prediction starts from
+        the momentum they show (eq. 5.9), e.g. a snakeboard still gliding after the previous
+        gait; without them from zero momentum (the message says so).
     :returns: the plan.
     :raises PlanError: When the request is invalid or cannot be planned (message says why).
     """
     errors = core_module('gait_planner.errors')
     try:
-        return _plan(request, overrides or PlannerOverrides(), current_joints)
+        return _plan(request, overrides or PlannerOverrides(), current_joints, motion)
     except (errors.ModelError, errors.GaitError) as exc:
         text = str(exc)
         raise PlanError(f'cannot plan this request: {text[:400]}'
@@ -134,7 +222,7 @@ def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None =
 
 
 def _plan(request: PlanRequest, overrides: PlannerOverrides,
-          current_joints: dict[str, float] | None) -> Plan:
+          current_joints: dict[str, float] | None, motion: MeasuredMotion | None) -> Plan:
     target = resolve(request.robot, request.system, overrides)
     period_req = _number(request.period, 'period')
     scale = _number(request.amplitude_scale, 'amplitude_scale') or 1.0
@@ -184,10 +272,12 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     v1 = joints.gain * gait.r_dot(np.array([0.0]))[:, 0]
     a1 = joints.gain * gait.r_ddot(np.array([0.0]))[:, 0]
     known = current_joints or {}
+    measured_q0 = None
     if all(n in known for n in joints.names):
         q0 = np.array([float(known[n]) for n in joints.names])
         if not np.all(np.isfinite(q0)):
             raise PlanError('the current joint state is not finite.')
+        measured_q0 = q0
     else:
         q0 = q1.copy()
         notes.append('no joint state known: the approach starts at the gait start')
@@ -250,8 +340,12 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
                             vpd[:, 1:] / joints.gain[:, None]], axis=1)
     simulate_mod = core_module('gait_planner.simulate')
     errors = core_module('gait_planner.errors')
+    # The body may still move from the previous motion (a mixed system glides on without
+    # friction): the prediction starts from the measured momentum, not from rest.
+    rho0 = _initial_momentum(model, joints, measured_q0, motion, notes)
     try:
-        pred = simulate_mod.predict_motion(model, t_pred, r, r_dot=r_dot, substeps=1)
+        pred = simulate_mod.predict_motion(model, t_pred, r, r_dot=r_dot, substeps=1,
+                                           rho0=rho0)
     except errors.GaitError as exc:
         raise PlanError(f'prediction failed: {exc}') from exc
     if not np.all(np.isfinite(pred.g)):
@@ -262,12 +356,17 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     cycle_disp = np.array([group.coords(np.linalg.solve(group.matrix(bounds[k]),
                                                         group.matrix(bounds[k + 1])))
                            for k in range(cycles)], dtype=float)
+    xi_end = np.asarray(pred.xi)[-1]
+    glide = _glide(group.name, xi_end, None if pred.rho is None else pred.rho[:, -1])
+    rest = 'until the joints rest' if glide else 'to rest'
     msg = [f'{label} for {target.robot or target.system}: {cycles} cycle(s) of {period:g} s '
-           f'after a {Ta:.3f} s approach ({app.limited_by}), then {Td:.3f} s to rest; '
+           f'after a {Ta:.3f} s approach ({app.limited_by}), then {Td:.3f} s {rest}; '
            f'{times.size - 1} knots']
     if label.startswith('direction goal'):
         msg[0] = f'{label}; {cycles} cycle(s) of {period:g} s after a {Ta:.3f} s approach'
     msg.extend(notes)
+    if glide:
+        msg.append(glide)
     return Plan(
         robot=target.robot, system=target.system, gait=getattr(gait, 'name', 'gait'),
         message='; '.join(msg) + '.', joint_names=joints.names, times=times[1:],
@@ -279,4 +378,6 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
         net_displacement=tuple(float(x) for x in pred.g[-1]),
         i_geo=tuple(float(x) for x in sim.I_geo), i_dyn=tuple(float(x) for x in sim.I_dyn),
         gait_type=str(sim.gait_type), min_singular_distance=dist,
-        cycle_poses=np.asarray(pred.g)[cycle_idx], cycle_displacements=cycle_disp)
+        cycle_poses=np.asarray(pred.g)[cycle_idx], cycle_displacements=cycle_disp,
+        initial_momentum=tuple(float(x) for x in rho0),
+        final_body_velocity=tuple(float(x) for x in xi_end))

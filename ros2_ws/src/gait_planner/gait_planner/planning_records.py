@@ -8,12 +8,14 @@ them from :mod:`gait_planner.planning`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 __all__ = [
     'GaitListing',
     'GaitSummary',
+    'MeasuredMotion',
     'Plan',
     'PlanError',
     'PlanRequest',
@@ -50,6 +52,22 @@ class PlannerOverrides:
 
 
 @dataclass(frozen=True)
+class MeasuredMotion:
+    """
+    Velocities measured when a plan is made: where the initial momentum comes from.
+
+    ``twist`` is the body twist ``(vx, vy, vz, wx, wy, wz)`` in the body frame, as
+    nav_msgs/Odometry carries it (its child frame is the description's body frame), or None
+    when there is none; ``missing`` then says why. A joint absent from ``joint_velocities``
+    counts as at rest.
+    """
+
+    twist: tuple[float, ...] | None = None
+    joint_velocities: Mapping[str, float] = field(default_factory=dict)
+    missing: str = 'no odometry twist'
+
+
+@dataclass(frozen=True)
 class GaitSummary:
     """One library gait as gait_interfaces/GaitInfo describes it."""
 
@@ -79,7 +97,8 @@ class Plan:
     Knot arrays have shape (N,) for ``times`` (seconds from the trajectory start) and (N, J)
     for ``positions``, ``velocities`` and ``accelerations`` (joint units, joint order of
     ``joint_names``). ``path_times`` (P,) and ``path_poses`` (P, l) are the predicted fiber
-    pose over the whole trajectory, approach included, starting at the identity.
+    pose over the whole trajectory, approach included, starting at the identity, with the
+    initial scaled momentum ``initial_momentum`` (empty for a system without momentum).
     """
 
     robot: str
@@ -109,6 +128,10 @@ class Plan:
     departure_duration: float = 0.0
     #: Predicted displacement of each cycle, g_k^-1 g_(k+1) (cycles, l).
     cycle_displacements: Any = field(default=None)
+    #: Scaled momentum rho the prediction starts from (eq. 5.9; from the measured motion).
+    initial_momentum: tuple[float, ...] = ()
+    #: Predicted body velocity xi at the end: nonzero when the body keeps gliding.
+    final_body_velocity: tuple[float, ...] = ()
 
     @property
     def duration(self) -> float:

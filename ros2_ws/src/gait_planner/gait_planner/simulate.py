@@ -37,6 +37,7 @@ __all__ = [
     'SimulationResult',
     'check_singular',
     'magnus6_steps',
+    'momentum_from_velocity',
     'predict_motion',
     'simulate',
 ]
@@ -492,3 +493,40 @@ def predict_motion(model: Any, t: np.ndarray, r: np.ndarray, *, r_dot: np.ndarra
             coords[:, i] += 2 * math.pi * round((g0a[i] - coords[0, i]) / (2 * math.pi))
     return Prediction(t, coords[sel], None if rho_edges is None else rho_edges[:, sel],
                       xi_s.T)
+
+
+def momentum_from_velocity(model: Any, r: np.ndarray, r_dot: np.ndarray,
+                           xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Return the scaled momentum that explains a measured body velocity, and what it leaves.
+
+    Eq. 5.9, ``xi = -A(r) r_dot + Gamma_bar(r) rho``, solved for rho by least squares:
+    ``Gamma_bar(r) rho = xi + A(r) r_dot`` (l equations, l - k unknowns). A system without
+    momentum (purely mechanical: zero momentum by assumption; principally kinematic) has
+    ``xi = -A r_dot`` and an empty rho. The remainder ``xi - (-A r_dot + Gamma_bar rho)`` is
+    zero when the measurement obeys the model; a nonzero one is a model violation (slip, an
+    external push, a non-zero momentum of a purely mechanical system).
+
+    :param model: a CompiledModel.
+    :param r: shape (m,).
+    :param r_dot: shape velocity (m,).
+    :param xi: body velocity (l,), body frame.
+    :returns: rho (l - k,) or (0,), and the unexplained body velocity (l,).
+    :raises GaitError: on arrays of the wrong size or non-finite values.
+    """
+    r = np.asarray(r, dtype=float).ravel()
+    r_dot = np.asarray(r_dot, dtype=float).ravel()
+    xi = np.asarray(xi, dtype=float).ravel()
+    m, nl = int(model.m), int(model.l)
+    if r.size != m or r_dot.size != m or xi.size != nl:
+        raise GaitError(f'momentum_from_velocity needs r and r_dot of {m} and xi of {nl} '
+                        f'values, got {r.size}, {r_dot.size} and {xi.size}.')
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(r_dot)) and np.all(np.isfinite(xi))):
+        raise GaitError('momentum_from_velocity: r, r_dot and xi must be finite.')
+    b = xi + np.asarray(model.A(r), dtype=float).reshape(nl, m) @ r_dot
+    if not model.has_momentum:
+        return np.zeros(0), b
+    p = int(model.l - model.k)
+    G = np.asarray(model.Gamma_bar(r), dtype=float).reshape(nl, p)
+    rho, *_ = np.linalg.lstsq(G, b, rcond=None)
+    return rho, b - G @ rho

@@ -289,3 +289,48 @@ def test_lego_pivoting_snake_with_the_mock_matches_prediction(spawn, ros_domain_
     # gaitctl up itself gives its nodes SIGINT 5 s, then SIGTERM 3 s: wait for all of it.
     suite.stop(timeout=20.0)
     assert suite.popen.returncode == 0, suite.output()
+
+
+def test_vi_snakeboard_second_goal_is_predicted_from_the_momentum_the_first_left(
+        spawn, ros_domain_id, rclpy_context, wait_until):
+    """
+    A mixed system glides on after a gait (no friction): the next goal starts moving.
+
+    Reference: the test's own /odom relative pose over the second trajectory; a prediction
+    from rest misses it by about 80 % here.
+    """
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    try:
+        first, _, _, end = _execute(probe, wait_until, 'sim_vi_snakeboard', 'KD_phi3',
+                                    period=2.0, odom_after=0.6)
+        # The joints rest after the first goal, the body does not, and the message says so.
+        glide = probe.relative('SE(2)', end + 0.1, end + 0.6)
+        assert np.linalg.norm(glide[:2]) > 0.05, glide
+        # The /odom twist the planner reads is the body velocity xi in the body frame: while
+        # gliding xi is constant, so the relative pose over h is exp(h xi), solved here.
+        gliding = [m for m in list(probe.odom) if end + 0.1 < _sec(m.header.stamp) < end + 0.6]
+        ta, tb = _sec(gliding[0].header.stamp), _sec(gliding[-1].header.stamp)
+        dx, dy, dth = probe.relative('SE(2)', ta, tb)
+        c, s = math.cos(dth), math.sin(dth)
+        v_mat = np.array([[s, c - 1.0], [1.0 - c, s]]) / dth  # exp's V(dth), dth = w h
+        xi = np.append(np.linalg.solve(v_mat, [dx, dy]), dth) / (tb - ta)
+        for m in (gliding[0], gliding[-1]):
+            tw = m.twist.twist
+            assert [tw.linear.x, tw.linear.y, tw.angular.z] == pytest.approx(xi, abs=1e-4)
+        assert 'keeps gliding' in first.message and 'to rest;' not in first.message, \
+            first.message
+        second, _, t0, end = _execute(probe, wait_until, 'sim_vi_snakeboard', 'PK_phi1',
+                                      period=2.0, odom_after=0.0)
+        assert 'initial momentum rho = ' in second.message, second.message
+        measured = probe.relative('SE(2)', t0, end)
+        predicted = np.array(second.predicted_net_displacement)
+        assert np.linalg.norm(measured - predicted) <= 0.02 * np.linalg.norm(predicted), \
+            (measured, predicted, second.message)
+        # The planner's own measurement covers the same interval (the body is moving at
+        # both ends of it).
+        assert second.measured_net_displacement == pytest.approx(measured, abs=2e-3)
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)
+    assert suite.popen.returncode == 0, suite.output()

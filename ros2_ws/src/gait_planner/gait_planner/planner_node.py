@@ -162,12 +162,16 @@ class PlannerNode(Node):
 
     def make_plan(self, request: planning.PlanRequest) -> planning.Plan:
         """
-        Plan a request from the current joint state (used by the service and the action).
+        Plan a request from the current joint state and motion (service and action alike).
+
+        The measured body twist and joint velocities (``ExecuteGaitServer.motion``) give the
+        initial momentum: a body still gliding from the previous gait is predicted with it.
 
         :raises planning.PlanError: When the request is invalid or cannot be planned.
         """
+        motion = self._action.motion.measured() if self._action is not None else None
         return planning.plan_gait(request, current_joints=self.current_joints(),
-                                  overrides=self.settings())
+                                  overrides=self.settings(), motion=motion)
 
     def plan_gait_callback(self, request: PlanGait.Request,
                            response: PlanGait.Response) -> PlanGait.Response:

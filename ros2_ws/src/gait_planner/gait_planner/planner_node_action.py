@@ -9,7 +9,9 @@ from ``/odom`` relative to the pose at the start, when odometry arrives). Cancel
 executor's ``~/stop``: the robot holds where it is. One goal runs at a time and the newest
 wins, as with joint_trajectory_controller: a new goal preempts the running one, which stops
 the executor (the robot holds, as on cancel) and ends aborted, "preempted"; the new goal is
-then planned from the held joints.
+then planned from the held joints. Every plan starts from the measured motion
+(:class:`LatestMotion`: the latest /odom twist and /joint_states velocities), so a body still
+gliding from the previous gait is predicted with its momentum.
 """
 
 from __future__ import annotations
@@ -24,14 +26,15 @@ from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_planner.lie import group_by_name
-from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg
+from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg, twist_values
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rcl_interfaces.msg import ParameterDescriptor
+from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-__all__ = ['ExecuteGaitServer', 'OdomHistory']
+__all__ = ['ExecuteGaitServer', 'LatestMotion', 'OdomHistory']
 
 #: Seconds between publishing the trajectory and its start stamp (the executor gets it first).
 START_LEAD = 0.2
@@ -41,6 +44,42 @@ JOINT_STATE_TIMEOUT = 10.0
 ACCEPT_TIMEOUT = 5.0
 #: Seconds a new goal waits for the goal it preempts to stop the executor and end.
 PREEMPT_TIMEOUT = 10.0
+#: An /odom twist received longer ago than this (s) is not taken as the current motion.
+TWIST_MAX_AGE = 2.0
+
+
+class LatestMotion:
+    """The latest /odom twist and /joint_states velocities: the motion a plan starts from."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._twist: tuple[float, ...] | None = None
+        self._received = -math.inf
+        self._velocities: dict[str, float] = {}
+
+    def odom(self, msg: Odometry) -> None:
+        """Take the twist of an odometry message (body frame, its child frame)."""
+        twist = twist_values(msg)
+        with self._lock:
+            self._twist, self._received = twist, time.monotonic()
+
+    def joints(self, msg: JointState) -> None:
+        """Take the joint velocities of a joint state (none given: at rest)."""
+        with self._lock:
+            for i, name in enumerate(msg.name):
+                self._velocities[name] = float(msg.velocity[i]) if i < len(msg.velocity) \
+                    else 0.0
+
+    def measured(self) -> planning.MeasuredMotion:
+        """Return the current motion, or why there is no twist to plan from."""
+        with self._lock:
+            age = time.monotonic() - self._received
+            if self._twist is None:
+                return planning.MeasuredMotion(missing='no /odom twist received')
+            if age > TWIST_MAX_AGE:
+                return planning.MeasuredMotion(missing=f'the last /odom is {age:.1f} s old')
+            return planning.MeasuredMotion(twist=self._twist,
+                                           joint_velocities=dict(self._velocities))
 
 
 class OdomHistory:
@@ -115,6 +154,11 @@ class ExecuteGaitServer:
         self._state: ExecutorState | None = None
         self._state_lock = threading.Lock()
         self.odom = OdomHistory()
+        self.motion = LatestMotion()
+        node.create_subscription(Odometry, '/odom', self.motion.odom, 10,
+                                 callback_group=callback_group)
+        node.create_subscription(JointState, '/joint_states', self.motion.joints, 10,
+                                 callback_group=callback_group)
         node.create_subscription(ExecutorState, f'{executor}/state', self._state_callback, 10,
                                  callback_group=callback_group)
         node.create_subscription(Odometry, '/odom', self._odom_callback, 50,

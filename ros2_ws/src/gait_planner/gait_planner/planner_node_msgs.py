@@ -14,7 +14,7 @@ import numpy as np
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 __all__ = ['duration_msg', 'gait_info_msg', 'path_msg', 'pose_to_xy_yaw', 'prediction_msg',
-           'request_from_msg', 'trajectory_msg']
+           'request_from_msg', 'trajectory_msg', 'twist_values']
 
 
 def duration_msg(seconds: float) -> Duration:
@@ -31,6 +31,13 @@ def request_from_msg(msg: Any) -> planning.PlanRequest:
         period=float(msg.period), cycles=int(msg.cycles),
         amplitude_scale=float(msg.amplitude_scale),
         direction_goal=str(msg.direction_goal).strip())
+
+
+def twist_values(msg: Any) -> tuple[float, ...]:
+    """Return (vx, vy, vz, wx, wy, wz) of a nav_msgs/Odometry twist (in its child frame)."""
+    lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
+    return (float(lin.x), float(lin.y), float(lin.z), float(ang.x), float(ang.y),
+            float(ang.z))
 
 
 def gait_info_msg(gait: planning.GaitSummary) -> GaitInfo:

@@ -7,7 +7,11 @@ Services ``~/list_gaits`` (gait_interfaces/ListGaits) and ``~/plan_gait``
 (trajectory_msgs/JointTrajectory, reliable + transient local) and ``~/predicted_path``
 (nav_msgs/Path); subscribes ``/joint_states`` (the approach starts from the measured joints).
 No physics lives here: every answer comes from the pure planning module, and every failure
-answers ``success=False`` with a message while the node keeps serving.
+answers ``success=False`` with a message while the node keeps serving: no callback lets an
+exception out (it would end the spin, and the node). A request names robots by id (paths only
+inside the directories of the parameter ``allowed_robot_dirs``); an ExecuteGait goal runs on
+the node's own robot only, while PlanGait and ListGaits also answer for other robots (offline
+planning).
 """
 
 from __future__ import annotations
@@ -21,13 +25,14 @@ from gait_interfaces.msg import GaitPrediction
 from gait_interfaces.srv import ListGaits, PlanGait
 from gait_planner import planning
 from gait_planner.planner_node_msgs import (
-    gait_info_msg, path_msg, prediction_msg, request_from_msg, trajectory_msg)
+    gait_info_msg, path_msg, prediction_msg, request_from_msg, survive, trajectory_msg)
 from gait_planner.ros import spin_node
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rcl_interfaces.msg import FloatingPointRange
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
@@ -56,7 +61,8 @@ class PlannerNode(Node):
                                                     LATCHED_QOS)
         self.path_pub = self.create_publisher(Path, '~/predicted_path', LATCHED_QOS)
         self.prediction_pub = self.create_publisher(GaitPrediction, '~/prediction', LATCHED_QOS)
-        self.create_subscription(JointState, '/joint_states', self.joint_state_callback, 10,
+        self.create_subscription(JointState, '/joint_states',
+                                 survive(self, '/joint_states', self.joint_state_callback), 10,
                                  callback_group=self._reentrant_group)
         self.create_service(ListGaits, '~/list_gaits', self.list_gaits_callback,
                             callback_group=self._service_group)
@@ -68,7 +74,8 @@ class PlannerNode(Node):
         except ImportError as exc:  # the action module is optional for the services
             self.get_logger().warning(f'~/execute_gait not available: {exc}')
         else:
-            self._action = ExecuteGaitServer(self, callback_group=self._reentrant_group)
+            self._action = ExecuteGaitServer(self, callback_group=self._reentrant_group,
+                                             goal_request=self.execution_request)
         robot = self.settings().robot
         if robot:
             threading.Thread(target=self._warm_up, args=(robot,), daemon=True,
@@ -99,6 +106,12 @@ class PlannerNode(Node):
             description='Largest number of cycles one request may ask for; 0 = the robot '
                         "file's planner.max_cycles.",
             integer_range=[IntegerRange(from_value=0, to_value=100000, step=1)]))
+        self.declare_parameter('allowed_robot_dirs', Parameter.Type.STRING_ARRAY,
+                               ParameterDescriptor(
+            description='Directories whose robot files (*.yaml) a request may name by absolute '
+                        'path; unset or empty = none: requests name robots by id only (the '
+                        'parameter robot may be a path in any case).',
+            read_only=True))
 
     def settings(self) -> planning.PlannerOverrides:
         """Return the node's parameters as a typed record."""
@@ -106,7 +119,17 @@ class PlannerNode(Node):
             robot=str(self.get_parameter('robot').value),
             default_period=float(self.get_parameter('default_period').value),
             knot_spacing=float(self.get_parameter('knot_spacing').value),
-            max_cycles=int(self.get_parameter('max_cycles').value))
+            max_cycles=int(self.get_parameter('max_cycles').value),
+            allowed_robot_dirs=tuple(
+                self.get_parameter_or('allowed_robot_dirs', None).value or ()))
+
+    def execution_request(self, goal: Any) -> planning.PlanRequest:
+        """
+        Return the PlanRequest of an ExecuteGait goal, for the robot this node drives.
+
+        :raises planning.PlanError: When the goal names another robot or system.
+        """
+        return planning.for_running_robot(request_from_msg(goal), self.settings())
 
     # --- callbacks ----------------------------------------------------------------------
     def joint_state_callback(self, msg: JointState) -> None:
@@ -124,13 +147,17 @@ class PlannerNode(Node):
     def list_gaits_callback(self, request: ListGaits.Request,
                             response: ListGaits.Response) -> ListGaits.Response:
         """Answer ~/list_gaits: systems, robots and the gaits of a robot's or system's model."""
-        response.systems = list(planning.known_systems())
-        response.robots = list(planning.known_robots())
-        listing = self._answer(response, 'list_gaits', lambda: planning.list_gaits(
-            request.robot, request.system, default_robot=self.settings().robot))
+        def compute() -> planning.GaitListing:
+            response.systems = list(planning.known_systems())
+            response.robots = list(planning.known_robots())
+            listing = planning.list_gaits(request.robot, request.system,
+                                          overrides=self.settings())
+            response.gaits = [gait_info_msg(g) for g in listing.gaits]
+            return listing
+
+        listing = self._answer(response, 'list_gaits', compute)
         if listing is None:
             return response
-        response.gaits = [gait_info_msg(g) for g in listing.gaits]
         response.success = True
         response.message = listing.message
         return response
@@ -139,18 +166,19 @@ class PlannerNode(Node):
         """
         Return ``compute()``, or None with ``response`` set to the failure.
 
-        A PlanError is the request's fault (its message goes back as it is); anything else is
+        A PlanError is the request's fault (its message goes back, capped); anything else is
         logged and reported as an internal error, and the node keeps serving.
         """
         try:
             return compute()
         except planning.PlanError as exc:
             response.success = False
-            response.message = str(exc)
+            response.message = planning.elide(exc, planning.MESSAGE_LIMIT, quote=False)
         except Exception as exc:
-            self.get_logger().error(f'{what} failed: {exc!r}')
+            text = planning.elide(repr(exc), planning.MESSAGE_LIMIT, quote=False)
+            self.get_logger().error(f'{what} failed: {text}')
             response.success = False
-            response.message = f'internal error in {what}: {exc!r}'
+            response.message = f'internal error in {what}: {text}'
         return None
 
     def make_plan_wait_joints(self, timeout: float) -> bool:
@@ -172,19 +200,26 @@ class PlannerNode(Node):
     def plan_gait_callback(self, request: PlanGait.Request,
                            response: PlanGait.Response) -> PlanGait.Response:
         """Answer ~/plan_gait: validate, plan and predict; success=False with a message else."""
-        plan = self._answer(response, 'plan_gait',
-                            lambda: self.make_plan(request_from_msg(request)))
+        def compute() -> planning.Plan:
+            plan = self.make_plan(request_from_msg(request))
+            stamp = self.get_clock().now().to_msg()
+            response.trajectory = trajectory_msg(plan)
+            response.predicted_path = path_msg(plan, stamp)
+            response.prediction = prediction_msg(plan)
+            return plan
+
+        plan = self._answer(response, 'plan_gait', compute)
         if plan is None:
             return response
-        stamp = self.get_clock().now().to_msg()
         response.success = True
         response.message = plan.message
-        response.trajectory = trajectory_msg(plan)
-        response.predicted_path = path_msg(plan, stamp)
-        response.prediction = prediction_msg(plan)
+        survive(self, 'plan_gait: publishing the prediction', self._publish_prediction)(
+            response)
+        return response
+
+    def _publish_prediction(self, response: PlanGait.Response) -> None:
         self.path_pub.publish(response.predicted_path)
         self.prediction_pub.publish(response.prediction)
-        return response
 
     def publish_plan(self, plan: planning.Plan, traj: JointTrajectory) -> None:
         """Publish ``traj`` on ~/joint_trajectory, and the ~/predicted_path and ~/prediction."""

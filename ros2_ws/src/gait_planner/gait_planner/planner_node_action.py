@@ -10,11 +10,15 @@ executor's ``~/stop``: the robot holds where it is. One goal runs at a time and 
 wins, as with joint_trajectory_controller: a new goal preempts the running one, which stops
 the executor (the robot holds, as on cancel) and ends aborted, "preempted"; the new goal is
 then planned from the held joints.
+
+A goal runs on the planner's own robot: one naming another robot or a system other than the
+robot's is refused at once and preempts nothing. No callback lets an exception out.
 """
 
 from __future__ import annotations
 
 import bisect
+from collections.abc import Callable
 import math
 import threading
 import time
@@ -24,7 +28,7 @@ from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_planner.lie import group_by_name
-from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg
+from gait_planner.planner_node_msgs import request_from_msg, survive, trajectory_msg
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -44,22 +48,43 @@ PREEMPT_TIMEOUT = 10.0
 
 
 class OdomHistory:
-    """Stamped fiber poses from /odom, angles unwrapped, interpolated at any stamp."""
+    """
+    Stamped fiber poses from /odom, angles unwrapped, interpolated at any stamp.
+
+    The poses are those of :attr:`group`; setting another group starts the history afresh (a
+    goal for a fiber of another dimension must not meet the poses of the last one). A message
+    whose pose is not finite or whose stamp goes back is dropped.
+    """
 
     def __init__(self, maxlen: int = 20000) -> None:
         self._lock = threading.Lock()
         self._t: list[float] = []
         self._g: list[np.ndarray] = []
         self._maxlen = maxlen
-        self.group = None
+        self._group: Any = None
+
+    @property
+    def group(self) -> Any:
+        """Return the fiber group of the poses (None: odometry is not recorded)."""
+        return self._group
+
+    @group.setter
+    def group(self, group: Any) -> None:
+        with self._lock:
+            if group is not self._group:
+                self._t.clear()
+                self._g.clear()
+            self._group = group
 
     def add(self, stamp: float, msg: Odometry) -> None:
         """Append one odometry message (needs :attr:`group` set)."""
         group = self.group
-        if group is None:
+        if group is None or not math.isfinite(stamp):
             return
         p, o = msg.pose.pose.position, msg.pose.pose.orientation
         x, y, z, w = o.x, o.y, o.z, o.w
+        if not all(math.isfinite(v) for v in (p.x, p.y, x, y, z, w)):
+            return
         if group.name == 'SO(3)':
             R = np.array([
                 [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
@@ -70,6 +95,8 @@ class OdomHistory:
             yaw = 2.0 * math.atan2(z, w)
             coords = np.array([p.x, p.y, yaw]) if group.name == 'SE(2)' else np.array([yaw])
         with self._lock:
+            if group is not self._group:  # the group changed meanwhile: not its pose
+                return
             if self._g:
                 prev = self._g[-1]
                 for i in group.angle_indices:
@@ -103,8 +130,16 @@ class OdomHistory:
 class ExecuteGaitServer:
     """ExecuteGait for a :class:`gait_planner.planner_node.PlannerNode`."""
 
-    def __init__(self, node: Any, *, callback_group: Any) -> None:
+    def __init__(self, node: Any, *, callback_group: Any,
+                 goal_request: Callable[[Any], planning.PlanRequest] | None = None) -> None:
+        """
+        Serve ``~/execute_gait`` on ``node``.
+
+        :param goal_request: turns a goal into the request to plan, raising PlanError for a
+            goal the node refuses (another robot's); None plans every goal as it is.
+        """
         self.node = node
+        self._goal_request = goal_request
         node.declare_parameter('executor', '/gait_executor', ParameterDescriptor(
             description='Name of the executor node (its ~/state and ~/stop).', read_only=True))
         executor = str(node.get_parameter('executor').value)
@@ -115,10 +150,11 @@ class ExecuteGaitServer:
         self._state: ExecutorState | None = None
         self._state_lock = threading.Lock()
         self.odom = OdomHistory()
-        node.create_subscription(ExecutorState, f'{executor}/state', self._state_callback, 10,
+        node.create_subscription(ExecutorState, f'{executor}/state',
+                                 survive(node, f'{executor}/state', self._state_callback), 10,
                                  callback_group=callback_group)
-        node.create_subscription(Odometry, '/odom', self._odom_callback, 50,
-                                 callback_group=callback_group)
+        node.create_subscription(Odometry, '/odom', survive(node, '/odom', self._odom_callback),
+                                 50, callback_group=callback_group)
         self.stop_client = node.create_client(Trigger, f'{executor}/stop',
                                               callback_group=callback_group)
         self.server = ActionServer(
@@ -150,7 +186,11 @@ class ExecuteGaitServer:
         return GoalResponse.ACCEPT
 
     def _fail(self, handle: Any, message: str, plan: Any = None) -> ExecuteGait.Result:
-        handle.abort()
+        message = planning.elide(message, planning.MESSAGE_LIMIT, quote=False)
+        try:
+            handle.abort()
+        except Exception as exc:  # already ended, or the node is going down: still answer
+            self.node.get_logger().warning(f'execute_gait: cannot abort the goal: {exc!r}')
         self.node.get_logger().warning(f'execute_gait failed: {message}')
         return ExecuteGait.Result(success=False, message=message,
                                   fiber_coordinates=list(plan.fiber_coordinates) if plan else [])
@@ -167,6 +207,13 @@ class ExecuteGaitServer:
 
     def execute_callback(self, handle: Any) -> ExecuteGait.Result:
         """Plan, publish, follow the executor and report; cancel stops and holds."""
+        if self._goal_request is not None:
+            try:  # before it counts as the newest: another robot's goal preempts nothing
+                self._goal_request(handle.request)
+            except planning.PlanError as exc:
+                return self._fail(handle, str(exc))
+            except Exception as exc:
+                return self._fail(handle, f'internal error: {exc!r}')
         with self._newest_lock:
             self._newest += 1
             serial = self._newest
@@ -203,7 +250,7 @@ class ExecuteGaitServer:
                               'is the bridge running? (the approach starts at the measured '
                               'joints)')
         try:
-            plan = self.node.make_plan(request_from_msg(handle.request))
+            plan = self.node.make_plan((self._goal_request or request_from_msg)(handle.request))
         except planning.PlanError as exc:
             return self._fail(handle, str(exc))
         group = group_by_name(plan.group)

@@ -21,15 +21,17 @@ import numpy as np
 
 from gait_planner.planning_approach import (
     approach, departure, JointSpec, quintic, shortest_period)
-from gait_planner.planning_records import (GaitListing, GaitSummary, Plan, PlanError,
-                                           PlannerOverrides, PlanRequest)
-from gait_planner.planning_select import (choose_direction, core_module, known_robots,
-                                          known_systems, list_gaits, resolve, select_gait,
-                                          simulate_cycle, target_model, unit_grid, warm_up)
+from gait_planner.planning_records import (elide, GaitListing, GaitSummary, MESSAGE_LIMIT,
+                                           Plan, PlanError, PlannerOverrides, PlanRequest)
+from gait_planner.planning_select import (choose_direction, core_module, for_running_robot,
+                                          known_robots, known_systems, list_gaits, resolve,
+                                          select_gait, simulate_cycle, target_model,
+                                          unit_grid, warm_up)
 
 __all__ = [
     'MAX_AMPLITUDE_SCALE',
     'MAX_KNOTS',
+    'MESSAGE_LIMIT',
     'GaitListing',
     'GaitSummary',
     'Plan',
@@ -37,6 +39,8 @@ __all__ = [
     'PlanRequest',
     'PlannerOverrides',
     'choose_direction',
+    'elide',
+    'for_running_robot',
     'known_robots',
     'known_systems',
     'list_gaits',
@@ -128,9 +132,7 @@ def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None =
     try:
         return _plan(request, overrides or PlannerOverrides(), current_joints)
     except (errors.ModelError, errors.GaitError) as exc:
-        text = str(exc)
-        raise PlanError(f'cannot plan this request: {text[:400]}'
-                        f'{" ..." if len(text) > 400 else ""}') from exc
+        raise PlanError(f'cannot plan this request: {elide(exc, 400, quote=False)}') from exc
 
 
 def _plan(request: PlanRequest, overrides: PlannerOverrides,

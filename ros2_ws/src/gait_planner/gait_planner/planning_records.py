@@ -12,13 +12,37 @@ from dataclasses import dataclass, field
 from typing import Any
 
 __all__ = [
+    'ECHO_LIMIT',
+    'MESSAGE_LIMIT',
     'GaitListing',
     'GaitSummary',
     'Plan',
     'PlanError',
     'PlanRequest',
     'PlannerOverrides',
+    'elide',
 ]
+
+#: Characters of request text a message quotes (longer text is elided in the middle).
+ECHO_LIMIT = 64
+#: Characters of a whole message the planner answers with (longer ones are elided).
+MESSAGE_LIMIT = 2000
+
+
+def elide(text: object, limit: int = ECHO_LIMIT, *, quote: bool = True) -> str:
+    """
+    Return ``text`` fit for a message: quoted (its repr) or as it is, capped near ``limit``.
+
+    Longer text keeps its head and its tail around ``...`` and says how long it was, so a
+    message never carries unbounded input (a 1 MB gait name, a file's content).
+    """
+    text = str(text)
+    if len(text) <= limit:
+        return repr(text) if quote else text
+    head, tail = text[:max(1, limit * 2 // 3)], text[-max(1, limit // 3):]
+    if quote:
+        return f'{head!r}...{tail!r} ({len(text)} characters)'
+    return f'{head} ... {tail} ({len(text)} characters)'
 
 
 class PlanError(ValueError):
@@ -41,12 +65,18 @@ class PlanRequest:
 
 @dataclass(frozen=True)
 class PlannerOverrides:
-    """Node parameters; zero values mean 'use the robot file's planner settings'."""
+    """
+    Node parameters; zero values mean 'use the robot file's planner settings'.
+
+    ``robot`` (set by the operator) may be an id or a file path; a request's own robot field
+    may name a file only inside one of ``allowed_robot_dirs``.
+    """
 
     robot: str = ''
     default_period: float = 0.0
     knot_spacing: float = 0.0
     max_cycles: int = 0
+    allowed_robot_dirs: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,10 @@
 """
 Gait planning, first half: resolve a request's target and choose its gait (no ROS).
 
-A request names a robot (a gait_bringup robot file) or a bare system; :func:`resolve` gives
-the system, its model inputs, joints and planner settings.  The compiled models and the
+A request names a robot (a gait_bringup robot file, by id) or a bare system; :func:`resolve`
+gives the system, its model inputs, joints and planner settings. A request never names a
+file unless the node allows its directory (:class:`PlannerOverrides`); an ExecuteGait goal
+runs on the node's own robot only (:func:`for_running_robot`).  The compiled models and the
 one-cycle simulations of library gaits are cached here.  The gait is a library gait (or its
 reversal), an expression gait, or the library gait that best moves along a direction goal
 (:func:`choose_direction`).  :mod:`gait_planner.planning` builds the trajectory.
@@ -11,9 +13,12 @@ reversal), an expression gait, or the library gait that best moves along a direc
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+import difflib
 import importlib
 import math
+import os
+from pathlib import Path
 import re
 import threading
 from typing import Any, TypeVar
@@ -21,14 +26,16 @@ from typing import Any, TypeVar
 import numpy as np
 
 from gait_planner.planning_approach import JointSpec
-from gait_planner.planning_records import (GaitListing, GaitSummary, PlanError,
-                                           PlannerOverrides, PlanRequest)
+from gait_planner.planning_records import (elide, GaitListing, GaitSummary, MESSAGE_LIMIT,
+                                           PlanError, PlannerOverrides, PlanRequest)
 
 __all__ = [
     'Target',
     'UnitGrid',
     'choose_direction',
     'core_module',
+    'for_running_robot',
+    'is_robot_id',
     'known_robots',
     'known_systems',
     'library_specs',
@@ -80,6 +87,11 @@ def _model_key(model: Any) -> tuple[Any, ...]:
 #: Settings of a bare system (no robot file): the schema's defaults.
 _BARE_PERIOD, _BARE_SPACING, _BARE_MAX_CYCLES = 4.0, 0.02, 50
 _DIRECTION = re.compile(r'^\s*([+-]?)\s*([A-Za-z_][A-Za-z0-9_]*)\s*$')
+#: A robot id as a request gives it: a robot file's stem, never a path.
+_ROBOT_ID = re.compile(r'[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}')
+_ROBOT_SUFFIXES = ('.yaml', '.yml')
+#: Where a user finds the known robots, systems and gaits (the CLI and the service).
+_LIST_HINT = 'gaitctl list, or the ListGaits service'
 
 
 def core_module(name: str) -> Any:
@@ -102,6 +114,86 @@ def known_robots() -> tuple[str, ...]:
     return tuple(list_robots())
 
 
+def is_robot_id(text: str) -> bool:
+    """Return True when ``text`` has the shape of a robot id (a file stem, not a path)."""
+    return bool(_ROBOT_ID.fullmatch(text)) and not text.endswith(_ROBOT_SUFFIXES)
+
+
+def _known(name: str = '') -> str:
+    """Return the known systems and robots, and the closest to a mistyped ``name``."""
+    robots, systems = known_robots(), known_systems()
+    text = (f'known systems: {", ".join(systems)}; known robots: {", ".join(robots)} '
+            f'({_LIST_HINT})')
+    close = difflib.get_close_matches(name, (*robots, *systems), n=1) \
+        if 0 < len(name) <= 100 else []
+    if close:
+        what = 'robot' if close[0] in robots else 'system'
+        text += f'; did you mean {what} {close[0]!r}?'
+    return text
+
+
+def _load_robot(robot: str, overrides: PlannerOverrides) -> Any:
+    """
+    Return the RobotConfig a request's robot field names.
+
+    The node's own ``robot`` (an id or a path the operator set) and robot ids load; any other
+    text is a path, refused before anything is read unless it lies in an allowed directory.
+    """
+    from gait_planner.robot_config import load_robot, RobotConfigError
+
+    own = overrides.robot
+    try:
+        if robot == own:
+            source = own
+        elif not is_robot_id(robot):
+            source = _allowed_robot_file(robot, overrides.allowed_robot_dirs)
+        elif own and not is_robot_id(own) and _robot_id(own) == robot:
+            source = own  # the id of the node's own robot file
+        elif robot not in known_robots():
+            raise PlanError(f'robot: unknown robot {elide(robot)}; {_known(robot)}.')
+        else:
+            source = robot
+        return load_robot(source)
+    except RobotConfigError as exc:
+        raise PlanError(elide(str(exc), MESSAGE_LIMIT, quote=False)) from exc
+
+
+def _robot_id(source: str) -> str:
+    """Return the id of the robot file ``source`` ('' when it does not load)."""
+    from gait_planner.robot_config import load_robot, RobotConfigError
+
+    try:
+        return load_robot(source).robot
+    except RobotConfigError:
+        return ''
+
+
+def _allowed_robot_file(robot: str, allowed_dirs: tuple[str, ...]) -> str:
+    """
+    Return the real path of a robot file a request names, inside one of ``allowed_dirs``.
+
+    :raises PlanError: For any other text (nothing is read; the message never says whether
+        such a file exists).
+    """
+    refused = (f'robot: {elide(robot)} is not a robot id; a request names its robot by id '
+               f'({_known()}); a file path is refused unless it is absolute and in a '
+               "directory of the planner's parameter allowed_robot_dirs")
+    dirs = [d for d in allowed_dirs if d]
+    if not dirs:
+        raise PlanError(f'{refused} (none allowed).')
+    path = Path(robot)
+    if not path.is_absolute() or path.suffix not in _ROBOT_SUFFIXES:
+        raise PlanError(f'{refused} ({", ".join(dirs)}).')
+    try:  # symlinks resolved: a link out of an allowed directory is refused
+        real = Path(os.path.realpath(path))
+        bases = [Path(os.path.realpath(d)) for d in dirs]
+    except (OSError, ValueError):
+        raise PlanError(f'{refused} ({", ".join(dirs)}).') from None
+    if real.suffix not in _ROBOT_SUFFIXES or not any(b in real.parents for b in bases):
+        raise PlanError(f'{refused} ({", ".join(dirs)}).')
+    return str(real)
+
+
 @dataclass(frozen=True)
 class Target:
     """What a request plans for: the system, its model inputs, joints and settings."""
@@ -121,19 +213,12 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
     if not robot and not system:
         robot = overrides.robot
     if not robot and not system:
-        raise PlanError('give a robot or a system; known robots: '
-                        f'{", ".join(known_robots())}; known systems: '
-                        f'{", ".join(known_systems())}.')
+        raise PlanError(f'give a robot or a system; {_known()}.')
     if robot:
-        from gait_planner.robot_config import load_robot, RobotConfigError
-
-        try:
-            config = load_robot(robot)
-        except RobotConfigError as exc:
-            raise PlanError(str(exc)) from exc
+        config = _load_robot(robot, overrides)
         if system and system != config.system:
-            raise PlanError(f'system: robot {robot!r} is a {config.system!r}, not {system!r}; '
-                            'give one of robot and system.')
+            raise PlanError(f'system: robot {config.robot!r} is a {config.system!r}, not '
+                            f'{elide(system)}; give one of robot and system.')
         return Target(
             config.robot, config.system, tuple(sorted(config.parameters.items())),
             config.parameter_set, JointSpec.from_robot(config),
@@ -141,8 +226,7 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
             overrides.knot_spacing or config.planner.knot_spacing,
             overrides.max_cycles or config.planner.max_cycles)
     if system not in known_systems():
-        raise PlanError(f'system: unknown system {system!r}; known systems: '
-                        f'{", ".join(known_systems())}.')
+        raise PlanError(f'system: unknown system {elide(system)}; {_known(system)}.')
     return Target('', system, (), None, None, overrides.default_period or _BARE_PERIOD,
                   overrides.knot_spacing or _BARE_SPACING,
                   overrides.max_cycles or _BARE_MAX_CYCLES)
@@ -226,7 +310,7 @@ def warm_up(robot: str) -> None:
 
     :raises PlanError: When the robot or its model cannot be loaded.
     """
-    target = resolve(robot, '', PlannerOverrides())
+    target = resolve(robot, '', PlannerOverrides(robot=robot))  # the operator's: id or path
     model = target_model(target)
     for spec in library_specs(target.system):
         for reverse in (False, True):
@@ -237,17 +321,19 @@ def warm_up(robot: str) -> None:
                 continue
 
 
-def list_gaits(robot: str, system: str, *, default_robot: str = '') -> GaitListing:
+def list_gaits(robot: str, system: str, *, default_robot: str = '',
+               overrides: PlannerOverrides | None = None) -> GaitListing:
     """
     Return the library gaits of a robot's or a system's model.
 
-    Both empty: no gaits (the ListGaits convention: systems and robots only).
+    Both empty: no gaits (the ListGaits convention: systems and robots only). ``overrides``
+    (the node's parameters) replaces ``default_robot`` when given.
 
     :raises PlanError: On an unknown robot or system, or when the library is not available.
     """
     if not robot and not system:
         return GaitListing((), 'give a robot or a system to list its gaits')
-    target = resolve(robot, system, PlannerOverrides(robot=default_robot))
+    target = resolve(robot, system, overrides or PlannerOverrides(robot=default_robot))
     out = []
     for spec in library_specs(target.system):
         exprs = tuple(getattr(spec.gait, 'expressions', ()) or ())
@@ -261,11 +347,38 @@ def list_gaits(robot: str, system: str, *, default_robot: str = '') -> GaitListi
     return GaitListing(tuple(out), f'{len(out)} library gaits of {where} ({target.system})')
 
 
+def for_running_robot(request: PlanRequest, overrides: PlannerOverrides) -> PlanRequest:
+    """
+    Return an ExecuteGait goal's request, aimed at the running robot (``overrides.robot``).
+
+    A goal executes on the robot the suite drives: it may leave robot and system empty, or
+    name that robot (its id or the node's own setting) or its system.
+
+    :raises PlanError: When the planner has no robot, or the goal names another robot or a
+        system other than the running robot's.
+    """
+    own = overrides.robot
+    elsewhere = ('a goal executes on the running robot only; start the suite for that robot '
+                 '(gaitctl up ROBOT), or plan without executing (gaitctl plan, or the '
+                 'PlanGait service).')
+    if not own:
+        raise PlanError('this planner drives no robot (its parameter robot is empty): '
+                        + elsewhere)
+    config = _load_robot(own, overrides)
+    if request.robot and request.robot not in (own, config.robot):
+        raise PlanError(f'robot: the suite runs robot {config.robot!r}, not '
+                        f'{elide(request.robot)}: {elsewhere}')
+    if request.system and request.system != config.system:
+        raise PlanError(f'system: the running robot {config.robot!r} is a {config.system!r}, '
+                        f'not {elide(request.system)}: {elsewhere}')
+    return replace(request, robot=own, system='')
+
+
 def _parse_goal(goal: str, coordinates: tuple[str, ...]) -> tuple[int, int]:
     match = _DIRECTION.match(goal)
     valid = ', '.join(f'{s}{c}' for c in coordinates for s in '+-')
     if not match or match.group(2) not in coordinates:
-        raise PlanError(f'direction_goal: {goal!r} is not a direction of this system; '
+        raise PlanError(f'direction_goal: {elide(goal)} is not a direction of this system; '
                         f'valid goals: {valid}.')
     return (-1 if match.group(1) == '-' else 1), coordinates.index(match.group(2))
 
@@ -282,6 +395,7 @@ def choose_direction(model: Any, goal: str, scale: float = 1.0) -> tuple[Any, st
     :raises PlanError: on a bad goal or when no gait moves that way.
     """
     sign, axis = _parse_goal(goal, tuple(model.fiber_coordinates))
+    goal = f'{"-" if sign < 0 else "+"}{model.fiber_coordinates[axis]}'  # as parsed, bounded
     best = None
     for spec in library_specs(model.system_id):
         for reverse in (False, True):
@@ -313,10 +427,13 @@ def choose_direction(model: Any, goal: str, scale: float = 1.0) -> tuple[Any, st
 def select_gait(request: PlanRequest, target: Target, model: Any,
                 scale: float) -> tuple[Any, str, Any]:
     """Return (gait at period 2*pi, label, simulation cache key or a direction's result)."""
-    given = [bool(request.gait), bool(request.expressions), bool(request.direction_goal)]
-    if sum(given) != 1:
-        raise PlanError('give exactly one of gait, expressions or direction_goal '
-                        f'(got {sum(given)}); list the gaits with ListGaits.')
+    given = [name for name, value in (('gait', request.gait),
+                                      ('expressions', request.expressions),
+                                      ('direction_goal', request.direction_goal)) if value]
+    if len(given) != 1:
+        raise PlanError('give exactly one of gait, expressions or direction_goal (got '
+                        f'{" and ".join(given) or "none"}); list the gaits with gaitctl list '
+                        f'{target.robot or target.system} (or the ListGaits service).')
     errors = core_module('gait_planner.errors')
     if request.direction_goal:
         return choose_direction(model, request.direction_goal, scale)
@@ -327,8 +444,9 @@ def select_gait(request: PlanRequest, target: Target, model: Any,
         if name not in names and name.endswith('_reversed') and name[:-9] in names:
             name, reverse = name[:-9], True
         if name not in names:
-            raise PlanError(f'gait: unknown gait {request.gait!r} for {target.system}; '
-                            f'known gaits: {", ".join(names)}.')
+            raise PlanError(f'gait: unknown gait {elide(request.gait)} for {target.system}; '
+                            f'known gaits: {", ".join(names)} (gaitctl list '
+                            f'{target.robot or target.system}, or the ListGaits service).')
         spec = specs[names.index(name)]
         gait = spec.gait.reversed() if reverse else spec.gait
         key: Any = (name, reverse, scale)
@@ -340,7 +458,8 @@ def select_gait(request: PlanRequest, target: Target, model: Any,
                                          params=dict(target.params) or None,
                                          parameter_set=target.parameter_set)
         except errors.GaitError as exc:
-            raise PlanError(f'expressions: {exc}') from exc
+            raise PlanError(f'expressions: {elide(exc, MESSAGE_LIMIT // 2, quote=False)}') \
+                from exc
         key = ('expressions', tuple(request.expressions), scale)
         label = 'the expression gait'
     gait = _scaled(model, gait, key[:-1], scale)

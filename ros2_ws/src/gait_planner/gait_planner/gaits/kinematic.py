@@ -172,11 +172,15 @@ def kinematic_loop(model: Any, start: Sequence[float], hints: Sequence[Sequence[
     guess = np.linalg.solve(np.column_stack([hints_a[-2] / np.linalg.norm(hints_a[-2]),
                                              hints_a[-1] / np.linalg.norm(hints_a[-1])]),
                             p0 - p)
-    x = fsolve(lambda v: tail(v)[0], np.abs(guess), xtol=1e-13)
+    # The step tolerance matches the legs' integration (rtol 1e-12): a finer one cannot be met
+    # once the gap is at rounding level, and fsolve then warned "not making good progress"
+    # (PK_phi3 at every planner start). Whether the loop closes is the gap's call, below.
+    x, _, _, note = fsolve(lambda v: tail(v)[0], np.abs(guess), xtol=1e-12,
+                           full_output=True)
     gap, legs = tail(x, dense=True)
     if np.linalg.norm(gap) > 1e-9:
         raise GaitError(f'the rho = 0 loop from {p0.tolist()} does not close (gap '
-                        f'{np.linalg.norm(gap):.3g}).')
+                        f'{np.linalg.norm(gap):.3g}; {" ".join(str(note).split())}).')
     return fixed + legs
 
 

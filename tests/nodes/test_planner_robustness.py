@@ -253,14 +253,7 @@ def test_the_suite_refuses_other_robots_goals_and_survives_bad_odometry(
             return bool(joints)
 
         wait_until(spun_joints, 60, what='/joint_states from the mock bridge')
-        # Another robot of the catalog, and a system of another fiber: refused, not run.
-        other = _gaitctl('execute', 'sim_snakeboard', 'KD_phi1')
-        assert other.returncode == 1, other.stdout + other.stderr
-        assert "runs robot 'sim_vi_snakeboard', not 'sim_snakeboard'" in other.stderr
-        fiber = _gaitctl('execute', 'pivoting_snake', 'phi1')
-        assert fiber.returncode == 1, fiber.stdout + fiber.stderr
-        assert "is a 'vi_snakeboard', not 'pivoting_snake'" in fiber.stderr
-        # The running robot's own goal still runs, and measures its odometry.
+        # The running robot's own goal runs, and measures its odometry.
         own = _gaitctl('execute', 'sim_vi_snakeboard', 'KD_phi1', '--period', '2.0')
         assert own.returncode == 0, own.stdout + own.stderr
         assert 'measured net:' in own.stdout
@@ -273,6 +266,16 @@ def test_the_suite_refuses_other_robots_goals_and_survives_bad_odometry(
         time.sleep(1.0)
         listing = _gaitctl('list', 'sim_vi_snakeboard', '--timeout', '30')
         assert listing.returncode == 0, listing.stderr
+        # Another robot of the catalog, and a system of another fiber: refused, not run.
+        other = _gaitctl('execute', 'sim_snakeboard', 'KD_phi1')
+        assert other.returncode == 1, other.stdout + other.stderr
+        assert "runs robot 'sim_vi_snakeboard', not 'sim_snakeboard'" in other.stderr
+        fiber = _gaitctl('execute', 'pivoting_snake', 'phi1')
+        assert fiber.returncode == 1, fiber.stdout + fiber.stderr
+        assert "is a 'vi_snakeboard', not 'pivoting_snake'" in fiber.stderr
+        # Then the robot's own goal again (the sequence killed the planner here).
+        again = _gaitctl('execute', 'sim_vi_snakeboard', 'KD_phi1', '--period', '2.0')
+        assert again.returncode == 0, again.stdout + again.stderr
         assert suite.alive(), suite.output()
         assert 'Traceback' not in suite.output(), suite.output()
     finally:

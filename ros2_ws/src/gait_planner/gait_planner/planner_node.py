@@ -106,12 +106,12 @@ class PlannerNode(Node):
             description='Largest number of cycles one request may ask for; 0 = the robot '
                         "file's planner.max_cycles.",
             integer_range=[IntegerRange(from_value=0, to_value=100000, step=1)]))
-        self.declare_parameter('allowed_robot_dirs', Parameter.Type.STRING_ARRAY,
-                               ParameterDescriptor(
+        allowed = ParameterDescriptor(
             description='Directories whose robot files (*.yaml) a request may name by absolute '
                         'path; unset or empty = none: requests name robots by id only (the '
                         'parameter robot may be a path in any case).',
-            read_only=True))
+            read_only=True)
+        self.declare_parameter('allowed_robot_dirs', Parameter.Type.STRING_ARRAY, allowed)
 
     def settings(self) -> planning.PlannerOverrides:
         """Return the node's parameters as a typed record."""

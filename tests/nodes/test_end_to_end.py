@@ -29,7 +29,7 @@ def _sec(stamp):
 class Probe:
     """A node recording /odom, /joint_states and the latched trajectory; an action client."""
 
-    def __init__(self, context):
+    def __init__(self, context, name='e2e_probe'):
         import rclpy
         from gait_interfaces.action import ExecuteGait
         from gait_interfaces.msg import ExecutorState
@@ -40,7 +40,7 @@ class Probe:
         from sensor_msgs.msg import JointState
         from trajectory_msgs.msg import JointTrajectory
 
-        self.node = rclpy.create_node('e2e_probe', context=context)
+        self.node = rclpy.create_node(name, context=context)
         self.odom, self.joints, self.trajectories, self.states = [], [], [], []
         self.commands = []
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -289,3 +289,119 @@ def test_lego_pivoting_snake_with_the_mock_matches_prediction(spawn, ros_domain_
     # gaitctl up itself gives its nodes SIGINT 5 s, then SIGTERM 3 s: wait for all of it.
     suite.stop(timeout=20.0)
     assert suite.popen.returncode == 0, suite.output()
+
+
+
+def _stamp_ns(stamp):
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def _burst(probes, wait_until, gaits):
+    """
+    Send one ExecuteGait goal (1 cycle) per gait, back to back, round-robin over ``probes``.
+
+    One probe sends its goals in one go on its spinning thread (no wait between them); several
+    probes send at the same time, each from its own thread. Returns ``(probe, label, handle)``
+    per goal (label ``GAIT#k``, k = the index in ``gaits``), each probe's in sending order, and
+    the feedback received per label.
+    """
+    labels = [f'{gait}#{k}' for k, gait in enumerate(gaits)]
+    mine = {id(p): [lb for k, lb in enumerate(labels) if probes[k % len(probes)] is p]
+            for p in probes}
+    feedbacks, futures = {}, {}
+
+    def send_all(probe):
+        def fire():
+            return [probe.client.send_goal_async(
+                probe.goal_type(robot='sim_vi_snakeboard', gait=label.split('#')[0],
+                                cycles=1, period=2.0),
+                feedback_callback=lambda msg, lb=label: feedbacks.setdefault(lb, []).append(msg))
+                for label in mine[id(probe)]]
+        futures[id(probe)] = probe.on_spin_thread(fire)
+
+    for probe in probes:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+    wait_until(lambda: probes[0].joints, 30, what='/joint_states from the mock bridge')
+    threads = [threading.Thread(target=send_all, args=(p,)) for p in probes]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(15.0)
+    goals = []
+    for probe in probes:
+        for label, future in zip(mine[id(probe)], futures[id(probe)], strict=True):
+            wait_until(future.done, 20, what=f'the goal response for {label}')
+            assert future.result().accepted, label
+            goals.append((probe, label, future.result()))
+    return goals, feedbacks
+
+
+def _check_newest_wins(goals, feedbacks, wait_until):
+    """
+    Assert that only the goal accepted last runs (the test then cancels it).
+
+    Every other goal of the burst ends aborted, preempted by a newer goal.
+    """
+    from action_msgs.msg import GoalStatus
+
+    newest = max(goals, key=lambda g: _stamp_ns(g[2].stamp))
+    probe, label, handle = newest
+    wait_until(lambda: feedbacks.get(label), 40, what=f'feedback of the newest goal {label}')
+    cancel = probe.on_spin_thread(handle.cancel_goal_async)
+    wait_until(cancel.done, 20, what='the cancel response')
+    outcomes = {}
+    for probe, lb, goal in goals:
+        future = probe.on_spin_thread(goal.get_result_async)
+        wait_until(future.done, 40, what=f'the result of {lb}')
+        outcomes[lb] = (future.result().status, future.result().result.message)
+    for _, lb, goal in goals:
+        status, message = outcomes[lb]
+        if goal is handle:
+            assert status == GoalStatus.STATUS_CANCELED, (lb, outcomes)
+            assert message.startswith('canceled'), (lb, outcomes)
+        else:
+            assert status == GoalStatus.STATUS_ABORTED, (lb, outcomes)
+            assert 'preempted by a newer goal' in message, (lb, outcomes)
+
+
+def test_goal_bursts_of_2_to_5_from_one_client_and_from_several_the_newest_wins(
+        spawn, ros_domain_id, rclpy_context, wait_until):
+    """
+    Bursts of goals sent with no wait between them: only the goal accepted last runs.
+
+    From one client that is the last one sent (its goals arrive, and are accepted, in sending
+    order); from several clients (each its own DDS participant) it is the goal with the latest
+    acceptance stamp. Three rounds of bursts of 2 to 5 goals from one client, then bursts of 2
+    to 5 goals spread over three clients.
+    """
+    import rclpy
+    from rclpy.context import Context
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    contexts = []
+    others = []
+    try:
+        for _ in range(3):
+            for n in (2, 3, 4, 5):
+                goals, feedbacks = _burst([probe], wait_until,
+                                          [f'KD_phi{1 + k % 3}' for k in range(n)])
+                stamps = [_stamp_ns(h.stamp) for _, _, h in goals]
+                assert stamps == sorted(stamps), f'burst of {n}: accepted out of sending order'
+                _check_newest_wins(goals, feedbacks, wait_until)
+        for k in range(2):
+            context = Context()
+            rclpy.init(context=context, domain_id=ros_domain_id)
+            contexts.append(context)
+            others.append(Probe(context, name=f'e2e_probe_{k + 1}'))
+        for n in (2, 3, 4, 5):
+            goals, feedbacks = _burst([probe, *others], wait_until,
+                                      [f'KD_phi{1 + k % 3}' for k in range(n)])
+            _check_newest_wins(goals, feedbacks, wait_until)
+        assert suite.alive()
+    finally:
+        for p in (probe, *others):
+            p.close()
+        for context in contexts:
+            rclpy.shutdown(context=context)
+    suite.stop(timeout=20.0)

@@ -121,6 +121,11 @@ class PlannerNode(Node):
         with self._lock:
             return dict(self._joint_state)
 
+    def joint_state_stamp(self) -> float:
+        """Return when (node clock, s) the latest /joint_states arrived (0 before the first)."""
+        with self._lock:
+            return self._joint_stamp
+
     def list_gaits_callback(self, request: ListGaits.Request,
                             response: ListGaits.Response) -> ListGaits.Response:
         """Answer ~/list_gaits: systems, robots and the gaits of a robot's or system's model."""

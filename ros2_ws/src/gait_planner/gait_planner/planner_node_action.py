@@ -10,6 +10,24 @@ executor's ``~/stop``: the robot holds where it is. One goal runs at a time and 
 wins, as with joint_trajectory_controller: a new goal preempts the running one, which stops
 the executor (the robot holds, as on cancel) and ends aborted, "preempted"; the new goal is
 then planned from the held joints.
+
+"Newest" means accepted last: goal requests are handled one at a time, in the order the server
+takes them from the middleware (the action server has its own mutually exclusive callback
+group), and each goal is numbered at acceptance. A client's goals arrive in the order it sent
+them, so the last one it sends wins; among several clients, the goal with the latest acceptance
+stamp (``stamp`` of the goal response) wins. A goal superseded before it moved the robot ends
+"preempted by a newer goal before it started".
+
+A goal follows the executor's own progress: feedback carries the executor's ``progress``, and
+a pause extends the goal's deadline by the time spent paused. A goal that ends while the
+executor still runs or pauses its trajectory (an abort, an internal error) first stops the
+executor, so that a later resume cannot move the robot with no goal following it. A goal whose
+executor stops publishing ``~/state``, or whose ``/joint_states`` go silent, for
+``liveness_timeout`` seconds aborts, naming the node that is gone (the executor is told to
+hold). Until a goal follows the executor (while it waits, plans or stops), the server sends a
+heartbeat feedback every ``HEARTBEAT_PERIOD`` s (the last feedback again, or an empty one with
+no fiber coordinates before the first), so that a client can tell a dead planner by feedback
+silence.
 """
 
 from __future__ import annotations
@@ -28,7 +46,8 @@ from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from std_srvs.srv import Trigger
 
 __all__ = ['ExecuteGaitServer', 'OdomHistory']
@@ -41,6 +60,15 @@ JOINT_STATE_TIMEOUT = 10.0
 ACCEPT_TIMEOUT = 5.0
 #: Seconds a new goal waits for the goal it preempts to stop the executor and end.
 PREEMPT_TIMEOUT = 10.0
+#: Default of ``liveness_timeout``: seconds without the executor's ~/state or /joint_states
+#: after which a goal aborts (the node is gone or stalled).
+LIVENESS_TIMEOUT = 3.0
+#: Longest gap (s) between two feedbacks of an active goal (a heartbeat fills the gaps).
+HEARTBEAT_PERIOD = 0.5
+
+
+def _seconds(stamp: Any) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
 
 
 class OdomHistory:
@@ -107,12 +135,23 @@ class ExecuteGaitServer:
         self.node = node
         node.declare_parameter('executor', '/gait_executor', ParameterDescriptor(
             description='Name of the executor node (its ~/state and ~/stop).', read_only=True))
+        node.declare_parameter('liveness_timeout', LIVENESS_TIMEOUT, ParameterDescriptor(
+            description='Seconds without the executor ~/state or /joint_states after which a '
+                        'goal aborts, naming the node that is gone.', read_only=True,
+            floating_point_range=[FloatingPointRange(from_value=0.5, to_value=600.0)]))
         executor = str(node.get_parameter('executor').value)
+        self.executor_name = executor
+        self.liveness_timeout = float(node.get_parameter('liveness_timeout').value)
         self._busy = threading.Lock()
         self._count = 0
         self._newest = 0  # serial number of the newest goal: an older running one yields
         self._newest_lock = threading.Lock()
+        self._serials: dict[bytes, int] = {}  # accepted goals not yet executing: their serial
+        self._active: dict[bytes, list[Any]] = {}  # [handle, last feedback time, feedback]
+        self._active_lock = threading.Lock()
+        self._published = ''  # trajectory id of the goal that runs (for an internal error)
         self._state: ExecutorState | None = None
+        self._state_time = -math.inf  # time.monotonic() of the latest ~/state
         self._state_lock = threading.Lock()
         self.odom = OdomHistory()
         node.create_subscription(ExecutorState, f'{executor}/state', self._state_callback, 10,
@@ -121,15 +160,21 @@ class ExecuteGaitServer:
                                  callback_group=callback_group)
         self.stop_client = node.create_client(Trigger, f'{executor}/stop',
                                               callback_group=callback_group)
+        # Its own mutually exclusive group: rclpy handles goal requests of a reentrant group
+        # concurrently, so they would race for "newest"; here they are accepted one at a time,
+        # in arrival order (the goals themselves still execute concurrently, as tasks).
         self.server = ActionServer(
             node, ExecuteGait, '~/execute_gait', execute_callback=self.execute_callback,
             goal_callback=self.goal_callback, cancel_callback=lambda _: CancelResponse.ACCEPT,
-            callback_group=callback_group)
+            handle_accepted_callback=self.handle_accepted_callback,
+            callback_group=MutuallyExclusiveCallbackGroup())
+        node.create_timer(HEARTBEAT_PERIOD / 2, self._heartbeat, callback_group=callback_group)
 
     # --- inputs -------------------------------------------------------------------------
     def _state_callback(self, msg: ExecutorState) -> None:
         with self._state_lock:
             self._state = msg
+            self._state_time = time.monotonic()
 
     def _odom_callback(self, msg: Odometry) -> None:
         self.odom.add(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg)
@@ -142,12 +187,64 @@ class ExecuteGaitServer:
     def _now(self) -> float:
         return self.node.get_clock().now().nanoseconds * 1e-9
 
+    def _joint_state_source(self) -> str:
+        """Name the publishers of /joint_states (the bridge), for a message."""
+        names = sorted({f'{i.node_namespace.rstrip("/")}/{i.node_name}'
+                        for i in self.node.get_publishers_info_by_topic('/joint_states')})
+        return ', '.join(names) or '(no publisher)'
+
+    def _lost_node(self, bridge: str) -> str:
+        """Return why a node a goal needs is gone (its output went silent), or ''."""
+        with self._state_lock:
+            silent = time.monotonic() - self._state_time
+        if math.isfinite(silent) and silent > self.liveness_timeout:
+            return (f'the executor {self.executor_name} is gone or stalled: no '
+                    f'{self.executor_name}/state for {silent:.1f} s')
+        silent = self._now() - self.node.joint_state_stamp()
+        if silent > self.liveness_timeout:
+            return (f'the bridge {bridge} is gone or stalled: no /joint_states for '
+                    f'{silent:.1f} s')
+        return ''
+
     # --- the action ---------------------------------------------------------------------
     def goal_callback(self, goal: ExecuteGait.Goal) -> GoalResponse:
         """Accept every goal; a running one is preempted when the new one executes."""
         if self._busy.locked():
             self.node.get_logger().info('execute_gait: a new goal preempts the running one')
         return GoalResponse.ACCEPT
+
+    def handle_accepted_callback(self, handle: Any) -> None:
+        """Number an accepted goal (the newest wins, in order of acceptance), then execute it."""
+        with self._newest_lock:
+            self._newest += 1
+            self._serials[bytes(handle.goal_id.uuid)] = self._newest
+        handle.execute()
+
+    # --- feedback and heartbeat ---------------------------------------------------------
+    def _publish_feedback(self, handle: Any, feedback: ExecuteGait.Feedback) -> None:
+        handle.publish_feedback(feedback)
+        with self._active_lock:
+            entry = self._active.get(bytes(handle.goal_id.uuid))
+            if entry is not None:
+                entry[1], entry[2] = time.monotonic(), feedback
+
+    def _heartbeat(self) -> None:
+        """Repeat the last feedback of every active goal that sent none for a while."""
+        now = time.monotonic()
+        with self._active_lock:
+            due = [(h, fb) for h, last, fb in self._active.values()
+                   if now - last >= HEARTBEAT_PERIOD]
+        for handle, feedback in due:
+            if handle.is_active:
+                self._publish_feedback(handle, feedback)
+
+    def _hold(self, trajectory_id: str) -> str:
+        """Stop the executor if it still runs or pauses ``trajectory_id``; say so ('' if not)."""
+        state = self.state()
+        if not trajectory_id or state is None or state.trajectory_id != trajectory_id or \
+                state.mode not in (ExecutorState.MODE_RUNNING, ExecutorState.MODE_PAUSED):
+            return ''
+        return f'; the executor holds: {self._stop_executor()}'
 
     def _fail(self, handle: Any, message: str, plan: Any = None) -> ExecuteGait.Result:
         handle.abort()
@@ -167,9 +264,21 @@ class ExecuteGaitServer:
 
     def execute_callback(self, handle: Any) -> ExecuteGait.Result:
         """Plan, publish, follow the executor and report; cancel stops and holds."""
+        key = bytes(handle.goal_id.uuid)
         with self._newest_lock:
-            self._newest += 1
-            serial = self._newest
+            serial = self._serials.pop(key, None)
+            if serial is None:  # executed without handle_accepted_callback: number it now
+                self._newest += 1
+                serial = self._newest
+        with self._active_lock:
+            self._active[key] = [handle, -math.inf, ExecuteGait.Feedback()]
+        try:
+            return self._execute_when_free(handle, serial)
+        finally:
+            with self._active_lock:
+                del self._active[key]
+
+    def _execute_when_free(self, handle: Any, serial: int) -> ExecuteGait.Result:
         # Wait for the running goal to yield; a newer goal arriving meanwhile supersedes this
         # one at once (the lock is not fair, so that is checked while waiting).
         deadline = time.monotonic() + PREEMPT_TIMEOUT
@@ -180,11 +289,12 @@ class ExecuteGaitServer:
                 return self._fail(handle, f'the running goal did not yield within '
                                   f'{PREEMPT_TIMEOUT:g} s')
         try:
+            self._published = ''
             if serial != self._newest:
                 return self._preempted(handle, None, 'before it started')
             return self._execute(handle, serial)
         except Exception as exc:  # the node must keep serving: report it
-            return self._fail(handle, f'internal error: {exc!r}')
+            return self._fail(handle, f'internal error: {exc!r}{self._hold(self._published)}')
         finally:
             self._busy.release()
 
@@ -206,6 +316,12 @@ class ExecuteGaitServer:
             plan = self.node.make_plan(request_from_msg(handle.request))
         except planning.PlanError as exc:
             return self._fail(handle, str(exc))
+        if serial != self._newest:  # superseded while planning: it never moves the robot
+            return self._preempted(handle, None, 'before it started')
+        bridge = self._joint_state_source()
+        lost = self._lost_node(bridge)
+        if lost:  # do not start a motion nobody could follow
+            return self._fail(handle, lost, plan)
         group = group_by_name(plan.group)
         self.odom.group = group
         self._count += 1
@@ -218,6 +334,7 @@ class ExecuteGaitServer:
         before = self.state()
         rejected_before = before.rejected if before is not None else 0
         self.node.publish_plan(plan, traj)
+        self._published = trajectory_id
         self.node.get_logger().info(f'execute_gait {trajectory_id}: {plan.message}')
         # The executor takes it (or says why not).
         deadline = time.monotonic() + ACCEPT_TIMEOUT
@@ -232,8 +349,15 @@ class ExecuteGaitServer:
                                   f'{ACCEPT_TIMEOUT:g} s (is the executor running?)', plan)
             if handle.is_cancel_requested or serial != self._newest:
                 break
+            lost = self._lost_node(bridge)
+            if lost:
+                return self._fail(handle, f'{lost}; executor ~/stop: {self._stop_executor()}',
+                                  plan)
             time.sleep(0.02)
+        # The executor's own progress drives the goal: the trajectory ends ``plan.duration``
+        # after ``start`` plus the time the executor spent paused (seen in its ~/state).
         end = start + plan.duration
+        paused_total, paused_since = 0.0, None
         coords = list(plan.fiber_coordinates)
         last_cycle = 0
         next_feedback = 0.0
@@ -249,33 +373,49 @@ class ExecuteGaitServer:
                     measured_net_displacement=self._measured(group, start, now) or [])
             if serial != self._newest:
                 return self._preempted(handle, plan, f'at t = {max(0.0, now - start):.3f} s')
+            lost = self._lost_node(bridge)
+            if lost:
+                return self._fail(handle, f'{lost}; executor ~/stop: {self._stop_executor()}',
+                                  plan)
             state = self.state()
-            elapsed = now - start
+            ours = state is not None and state.trajectory_id == trajectory_id
+            stamp = now
+            if ours:
+                stamp = _seconds(state.header.stamp)
+                if state.mode == ExecutorState.MODE_PAUSED and paused_since is None:
+                    paused_since = stamp
+                elif state.mode != ExecutorState.MODE_PAUSED and paused_since is not None:
+                    paused_total += max(0.0, stamp - paused_since)
+                    paused_since = None
+            end = start + plan.duration + paused_total
+            progress = min(1.0, max(0.0, state.progress)) if ours else 0.0
+            elapsed = progress * plan.duration
             cycle = min(plan.cycles, max(1, math.floor(
                 (elapsed - plan.approach_duration) / plan.period) + 1))
             if now >= next_feedback or cycle != last_cycle:
-                self._feedback(handle, plan, group, start, now, cycle)
+                self._feedback(handle, plan, group, start, stamp, elapsed, cycle, progress,
+                               moving=ours and state.mode == ExecutorState.MODE_RUNNING)
                 next_feedback = now + 0.2
                 last_cycle = cycle
-            done = state is not None and state.trajectory_id == trajectory_id and \
-                state.mode in (ExecutorState.MODE_IDLE,) and state.progress >= 1.0
+            done = ours and state.mode in (ExecutorState.MODE_IDLE,) and state.progress >= 1.0
             if state is not None and state.trajectory_id != trajectory_id:
                 return self._fail(handle, f'the trajectory was replaced by '
                                   f'{state.trajectory_id!r}', plan)
-            if state is not None and state.trajectory_id == trajectory_id and \
-                    state.mode == ExecutorState.MODE_HOLDING:
+            if ours and state.mode == ExecutorState.MODE_HOLDING:
                 return self._fail(handle, 'the executor was stopped', plan)
             if done and now >= end:
                 break
-            if now > end + 10.0 + plan.duration:
-                return self._fail(handle, 'the executor did not finish the trajectory', plan)
+            # A paused goal stays alive: its deadline moves on while the executor is paused.
+            if paused_since is None and now > end + 10.0 + plan.duration:
+                return self._fail(handle, 'the executor did not finish the trajectory'
+                                  f'{self._hold(trajectory_id)}', plan)
             time.sleep(0.02)
         # Wait (briefly) for odometry covering the end of the trajectory.
         wait_until = time.monotonic() + 1.0
         while self.odom.latest_stamp() < end and time.monotonic() < wait_until:
             time.sleep(0.02)
         measured = self._measured(group, start, end)
-        self._feedback(handle, plan, group, start, end, plan.cycles, progress=1.0)
+        self._feedback(handle, plan, group, start, end, plan.duration, plan.cycles, 1.0)
         handle.succeed()
         message = plan.message
         if measured is None:
@@ -294,17 +434,23 @@ class ExecuteGaitServer:
             rel[i] = g1[i] - g0[i] if group.name != 'SO(3)' else rel[i]
         return [float(v) for v in rel]
 
-    def _feedback(self, handle: Any, plan: Any, group: Any, start: float, now: float,
-                  cycle: int, progress: float | None = None) -> None:
-        # Compare at the newest odometry stamp (odometry trails the clock by a few ms).
+    def _feedback(self, handle: Any, plan: Any, group: Any, start: float, stamp: float,
+                  elapsed: float, cycle: int, progress: float, moving: bool = False) -> None:
+        """
+        Publish the progress and the predicted and measured poses.
+
+        ``elapsed`` (s) is the trajectory time the executor reached at ``stamp``; while the
+        joints move (``moving``), the predicted pose is taken at the newest odometry stamp
+        (odometry trails the clock by a few ms).
+        """
         latest = self.odom.latest_stamp()
-        measured = self._measured(group, start, now) if latest >= start else None
-        at = min(now, latest) if measured is not None else now
-        elapsed = min(max(0.0, at - start), plan.duration)
+        measured = self._measured(group, start, stamp) if latest >= start else None
+        if measured is not None and moving:
+            elapsed -= max(0.0, stamp - latest)
+        elapsed = min(max(0.0, elapsed), plan.duration)
         predicted = [float(np.interp(elapsed, plan.path_times, plan.path_poses[:, i]))
                      for i in range(plan.path_poses.shape[1])]
-        handle.publish_feedback(ExecuteGait.Feedback(
-            cycle=int(cycle),
-            progress=float(progress if progress is not None else elapsed / plan.duration),
+        self._publish_feedback(handle, ExecuteGait.Feedback(
+            cycle=int(cycle), progress=float(progress),
             fiber_coordinates=list(plan.fiber_coordinates), predicted_pose=predicted,
             measured_pose=measured or [], measured_available=measured is not None))

@@ -58,3 +58,17 @@ def test_verbs_report_bad_input(tmp_path: Path) -> None:
         result = gaitctl(*args)
         assert result.returncode == 1, (args, result.stdout, result.stderr)
         assert needle in result.stderr, result.stderr
+
+
+@pytest.mark.ros
+def test_record_says_recording_only_once_the_bag_is_open(ros_domain_id: int,
+                                                         tmp_path: Path) -> None:
+    (tmp_path / 'a_file').write_text('not a directory')
+    failed = gaitctl('record', '-o', str(tmp_path / 'a_file' / 'bag'), '--duration', '0.5')
+    assert failed.returncode == 1, failed.stderr
+    assert 'cannot create bag directory' in failed.stderr, failed.stderr
+    assert 'recording into' not in failed.stderr, failed.stderr
+    ok = gaitctl('record', '-o', str(tmp_path / 'bag'), '--duration', '0.5')
+    assert ok.returncode == 0, ok.stderr
+    assert ok.stderr.count('recording into') == 1, ok.stderr
+    assert ok.stderr.index('recording into') < ok.stderr.index('written to'), ok.stderr

@@ -405,3 +405,166 @@ def test_goal_bursts_of_2_to_5_from_one_client_and_from_several_the_newest_wins(
         for context in contexts:
             rclpy.shutdown(context=context)
     suite.stop(timeout=20.0)
+
+
+def _gaitctl(spawn, *args):
+    exe = shutil.which('gaitctl')
+    assert exe, 'gaitctl is not on PATH (run the tests with scripts/env)'
+    return spawn([exe, *args])
+
+
+def _wait_running(probe, wait_until, gait, what):
+    from gait_interfaces.msg import ExecutorState
+
+    wait_until(lambda: probe.states and probe.states[-1].mode == ExecutorState.MODE_RUNNING
+               and probe.states[-1].trajectory_id.endswith(f'-{gait}'), 40, what=what)
+
+
+def test_execute_ends_naming_the_node_when_the_executor_the_bridge_or_the_planner_dies(
+        ros_process, spawn, rclpy_context, wait_until):
+    """
+    ``kill -9`` of a node during ``gaitctl execute --cycles 3``: the client ends, exit 1, and
+    says which node is gone (the planner aborts the goal when the executor's ~/state or the
+    bridge's /joint_states go silent; the client itself tells a dead planner by the silence of
+    its feedback). One set of nodes, the dead one restarted between the cases.
+    """
+    from gait_interfaces.msg import ExecutorState
+
+    robot = ('--ros-args', '-p', 'robot:=sim_vi_snakeboard')
+    planner = ros_process('gait_planner', 'planner_node', *robot)
+    executor = ros_process('gait_executor', 'executor_node', *robot)
+    bridge = ros_process('servo_bridge', 'mock_bridge_node', *robot)
+    probe = Probe(rclpy_context)
+    try:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+
+        def run_and_kill(gait, node):
+            client = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', gait, '--cycles', '3',
+                              '--period', '2.0')
+            _wait_running(probe, wait_until, gait, f'{gait} running')
+            node.signal(signal.SIGKILL)
+            wait_until(lambda: not client.alive(), 30, what='gaitctl execute to end')
+            assert client.popen.returncode == 1, client.output()
+            return client.output()
+
+        # The executor dies: the planner aborts the goal, naming it.
+        out = run_and_kill('KD_phi1', executor)
+        assert 'the executor /gait_executor is gone' in out, out
+        # (A new executor would take the latched trajectory while it is not over yet.)
+        traj = probe.trajectories[-1]
+        _, t, _ = _trajectory_table(traj)
+        end = _sec(traj.header.stamp) + t[-1]
+        wait_until(lambda: time.time() > end + 0.5, 20, what='the trajectory to be over')
+        ros_process('gait_executor', 'executor_node', *robot)
+        # The bridge dies: the goal aborts, naming it, and the executor holds.
+        out = run_and_kill('KD_phi2', bridge)
+        assert 'the bridge /mock_bridge is gone' in out, out
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_HOLDING, 10,
+                   what='the executor holding')
+        ros_process('servo_bridge', 'mock_bridge_node', *robot)
+        n = len(probe.joints)
+        wait_until(lambda: len(probe.joints) > n, 30, what='/joint_states again')
+        # The planner dies: gaitctl execute notices the silence of the feedback.
+        out = run_and_kill('KD_phi3', planner)
+        assert 'the planner /gait_planner is gone' in out, out
+    finally:
+        probe.close()
+
+
+def test_a_goal_paused_longer_than_its_trajectory_stays_alive_and_follows_the_executor(
+        spawn, ros_domain_id, rclpy_context, wait_until):
+    """
+    The executor paused for longer than the trajectory plus 10 s (where the goal used to abort
+    while the executor stayed paused), then resumed: the goal lives on and succeeds, and its
+    feedback progress is the executor's, frozen while paused.
+    """
+    from gait_interfaces.msg import ExecutorState
+    from std_srvs.srv import Trigger
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    services = {name: probe.on_spin_thread(
+        lambda name=name: probe.node.create_client(Trigger, f'/gait_executor/{name}'))
+        for name in ('pause', 'resume')}
+
+    def trigger(name):  # as gaitctl pause / resume do (their start-up is slower)
+        assert services[name].wait_for_service(timeout_sec=20.0), name
+        future = probe.on_spin_thread(lambda: services[name].call_async(Trigger.Request()))
+        wait_until(future.done, 20, what=f'the answer of ~/{name}')
+        return future.result()
+
+    try:
+        feedback = []
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+        goal = probe.goal_type(robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1, period=1.0)
+        sent = probe.on_spin_thread(lambda: probe.client.send_goal_async(
+            goal, feedback_callback=lambda msg: feedback.append((time.monotonic(), msg))))
+        wait_until(sent.done, 20, what='goal response')
+        handle = sent.result()
+        result = probe.on_spin_thread(handle.get_result_async)
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_RUNNING
+                   and probe.states[-1].progress > 0.1, 30, what='the trajectory under way')
+        assert trigger('pause').success
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_PAUSED, 10,
+                   what='the executor paused')
+        paused_at = time.monotonic()
+        traj = probe.trajectories[-1]
+        _, t, _ = _trajectory_table(traj)
+        # The old deadline: the trajectory's end plus 10 s plus its duration again.
+        wait_until(lambda: time.time() > _sec(traj.header.stamp) + 2 * t[-1] + 11.0, 40,
+                   what='the old deadline to pass')
+        assert not result.done(), result.result().result.message
+        assert probe.states[-1].mode == ExecutorState.MODE_PAUSED
+        # While paused, the feedback reports the executor's (frozen) progress.
+        frozen = [fb.feedback.progress for stamp, fb in feedback if stamp > paused_at + 1.0]
+        assert len(frozen) > 10
+        assert max(frozen) == min(frozen) < 1.0
+        assert frozen[0] == pytest.approx(probe.states[-1].progress, abs=1e-9)
+        assert trigger('resume').success
+        wait_until(result.done, 30, what='the result after the resume')
+        assert result.result().result.success, result.result().result.message
+        assert feedback[-1][1].feedback.progress == 1.0
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)
+
+
+def test_execute_record_checks_the_recorder_before_the_goal(spawn, ros_domain_id,
+                                                            rclpy_context, wait_until,
+                                                            tmp_path):
+    """
+    ``gaitctl execute --record DIR``: a bag that cannot be created fails the command before
+    any goal is sent (nothing moves); a good DIR records the execution.
+    """
+    from gait_executor.bag import BagReader
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    try:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+        (tmp_path / 'a_file').write_text('not a directory')
+        bad = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '1',
+                       '--record', str(tmp_path / 'a_file' / 'bag'))
+        wait_until(lambda: not bad.alive(), 40, what='gaitctl execute --record to fail')
+        assert bad.popen.returncode == 1, bad.output()
+        assert 'the recorder could not start' in bad.output(), bad.output()
+        assert 'no goal was sent' in bad.output(), bad.output()
+        time.sleep(1.0)  # a trajectory, had one been published, would have arrived by now
+        assert not probe.trajectories, 'a goal was executed although recording failed'
+        assert all(not s.trajectory_id for s in probe.states)
+        # A good directory: the goal runs once the recorder records, and the bag has it.
+        bag = tmp_path / 'bag'
+        good = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '1',
+                        '--period', '1.0', '--record', str(bag))
+        wait_until(lambda: not good.alive(), 60, what='gaitctl execute --record')
+        assert good.popen.returncode == 0, good.output()
+        with BagReader(bag) as reader:
+            counts = reader.message_counts()
+        assert counts.get('/gait_planner/joint_trajectory') == 1, counts
+        assert counts.get('/joint_commands', 0) > 100, counts
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)

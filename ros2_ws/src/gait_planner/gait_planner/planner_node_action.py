@@ -246,6 +246,13 @@ class ExecuteGaitServer:
             return ''
         return f'; the executor holds: {self._stop_executor()}'
 
+    def _hold_after_loss(self) -> str:
+        """Stop the executor after a lost node (it may be the one gone); say what happened."""
+        answer = self._stop_executor()
+        if answer.startswith('holding'):
+            return f'; the executor holds: {answer}'
+        return f' ({answer})'
+
     def _fail(self, handle: Any, message: str, plan: Any = None) -> ExecuteGait.Result:
         handle.abort()
         self.node.get_logger().warning(f'execute_gait failed: {message}')
@@ -351,8 +358,7 @@ class ExecuteGaitServer:
                 break
             lost = self._lost_node(bridge)
             if lost:
-                return self._fail(handle, f'{lost}; executor ~/stop: {self._stop_executor()}',
-                                  plan)
+                return self._fail(handle, lost + self._hold_after_loss(), plan)
             time.sleep(0.02)
         # The executor's own progress drives the goal: the trajectory ends ``plan.duration``
         # after ``start`` plus the time the executor spent paused (seen in its ~/state).
@@ -375,8 +381,7 @@ class ExecuteGaitServer:
                 return self._preempted(handle, plan, f'at t = {max(0.0, now - start):.3f} s')
             lost = self._lost_node(bridge)
             if lost:
-                return self._fail(handle, f'{lost}; executor ~/stop: {self._stop_executor()}',
-                                  plan)
+                return self._fail(handle, lost + self._hold_after_loss(), plan)
             state = self.state()
             ours = state is not None and state.trajectory_id == trajectory_id
             stamp = now

@@ -1,8 +1,18 @@
-"""``gaitctl execute ROBOT GAIT --cycles N``: run a gait by the ExecuteGait action."""
+"""
+``gaitctl execute ROBOT GAIT --cycles N``: run a gait by the ExecuteGait action.
+
+The client never waits unboundedly: ``--timeout`` bounds the whole execution (past it the goal
+is canceled and the robot holds), and an accepted goal whose planner sends no feedback for
+``FEEDBACK_SILENCE`` seconds (the planner sends at least a heartbeat every half second while a
+goal is active) ends the command with a message naming the planner. A goal that the planner
+aborts because the executor or the bridge went silent says which node is gone. With
+``--record DIR`` the recorder is started first, and the goal is sent only once it records.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import subprocess
 import sys
@@ -12,10 +22,13 @@ from typing import Any
 from gait_bringup.gaitctl._ros import GaitctlError, message_to_dict, print_json, ros_node
 from gait_bringup.gaitctl.plan import add_request_arguments, fill_request
 
-__all__ = ['RECORDER_DISCOVERY', 'execute', 'progress_bar', 'register']
+__all__ = ['FEEDBACK_SILENCE', 'RECORDER_START_TIMEOUT', 'execute', 'progress_bar',
+           'register']
 
-#: Seconds the recorder gets to discover and subscribe to the topics before the goal.
-RECORDER_DISCOVERY = 2.0
+#: Seconds without feedback from the planner after which an accepted goal is given up.
+FEEDBACK_SILENCE = 5.0
+#: Seconds the recorder gets to open its bag and subscribe to the suite's topics.
+RECORDER_START_TIMEOUT = 20.0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -23,12 +36,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         'execute', help='plan and execute a gait on the running robot (action)',
         description='Send an ExecuteGait goal to the planner and show its progress; Ctrl-C '
-                    'cancels the goal (the robot holds).')
+                    'cancels the goal (the robot holds), and so does reaching --timeout '
+                    '(default 600 s for the whole execution). The command also ends, with '
+                    'exit code 1, when the planner sends no feedback for '
+                    f'{FEEDBACK_SILENCE:g} s.')
     add_request_arguments(parser)
     parser.add_argument('--json', action='store_true', help='print the result as JSON')
     parser.add_argument('--record', default='', metavar='DIR',
                         help='record the suite topics into a rosbag2 bag at DIR for the '
-                             'duration of the execution')
+                             'duration of the execution (the goal is sent once recording '
+                             'has started)')
     parser.set_defaults(func=execute, timeout=600.0)
 
 
@@ -45,32 +62,100 @@ def _pose(coords: list[str], values: Any) -> str:
 
 def execute(args: argparse.Namespace) -> int:
     """Run the goal (recording it when ``--record DIR`` is given); return the exit code."""
-    if not args.record:
-        return _execute(args)
-    from gait_bringup.gaitctl.up import recorder_command
-
+    deadline = time.monotonic() + args.timeout
+    record_error = ''
     try:
-        argv = recorder_command(args.record)
+        with ros_node('gaitctl_execute') as node:
+            client = _connect(node, args, deadline)
+            recorder = _start_recorder(node, args.record, deadline) if args.record else None
+            try:
+                result = _run_goal(node, client, args, deadline)
+            finally:
+                if recorder is not None:
+                    time.sleep(0.5)  # the last odometry and executor state
+                    record_error = _finish_recorder(recorder, args.record)
     except GaitctlError as exc:
         print(f'gaitctl execute: {exc}', file=sys.stderr)
-        return 1
-    recorder = subprocess.Popen([sys.executable, *argv], stdin=subprocess.DEVNULL)
-    try:
-        time.sleep(RECORDER_DISCOVERY)  # let it find and subscribe to the suite's topics
-        code = _execute(args)
-        time.sleep(0.5)  # the last odometry and executor state
-    finally:
-        recorder.send_signal(signal.SIGINT)  # finishes the bag (metadata, last split)
-        finished = _wait(recorder, 15.0)
-    if not finished:
-        print('gaitctl execute: the recorder did not finish; run gaitctl bag recover '
-              f'{args.record}', file=sys.stderr)
-        return 1
-    if recorder.returncode != 0:
-        print(f'gaitctl execute: the recorder failed (exit {recorder.returncode})',
-              file=sys.stderr)
+        code = 1
+    else:
+        code = _print_result(args, result)
+    if record_error:
+        print(f'gaitctl execute: {record_error}', file=sys.stderr)
         return 1
     return code
+
+
+def _remaining(deadline: float, at_most: float) -> float:
+    return max(0.0, min(at_most, deadline - time.monotonic()))
+
+
+def _connect(node: Any, args: argparse.Namespace, deadline: float) -> Any:
+    """Return an ExecuteGait client whose server is up."""
+    from gait_interfaces.action import ExecuteGait
+    from rclpy.action import ActionClient
+
+    client = ActionClient(node, ExecuteGait, f'{args.planner}/execute_gait')
+    if not client.wait_for_server(timeout_sec=_remaining(deadline, 10.0)):
+        raise GaitctlError(f'action {args.planner}/execute_gait not available (is '
+                           'the suite running? try: gaitctl up ROBOT --mock).')
+    return client
+
+
+# --- recording --------------------------------------------------------------------------
+def _start_recorder(node: Any, output: str, deadline: float) -> subprocess.Popen[bytes]:
+    """
+    Start a recorder_node into ``output`` and wait until it records the suite's topics.
+
+    :raises GaitctlError: When it exits (the bag cannot be created: its own message is on
+        stderr) or does not subscribe in time; nothing was sent to the robot then.
+    """
+    from gait_bringup.gaitctl.up import recorder_command
+    from gait_executor.recorder import DEFAULT_TOPICS
+
+    name = f'gaitctl_execute_recorder_{os.getpid()}'
+    argv = [*recorder_command(output), '-r', f'__node:={name}']
+    recorder = subprocess.Popen([sys.executable, *argv], stdin=subprocess.DEVNULL)
+    limit = time.monotonic() + _remaining(deadline, RECORDER_START_TIMEOUT)
+    try:
+        while not _recording(node, name, DEFAULT_TOPICS):
+            code = recorder.poll()
+            if code is not None:
+                raise GaitctlError(f'the recorder could not start (exit {code}); no goal '
+                                   'was sent.')
+            if time.monotonic() > limit:
+                raise GaitctlError(f'the recorder did not start recording into {output} '
+                                   f'within {RECORDER_START_TIMEOUT:g} s; no goal was sent.')
+            time.sleep(0.1)
+    except KeyboardInterrupt:
+        _finish_recorder(recorder, output)
+        raise GaitctlError('interrupted before the goal was sent.') from None
+    except BaseException:
+        _finish_recorder(recorder, output)
+        raise
+    return recorder
+
+
+def _recording(node: Any, name: str, topics: tuple[str, ...]) -> bool:
+    """Return True once the recorder ``name`` subscribes to every suite topic on the graph."""
+    from rclpy.node import NodeNameNonExistentError
+
+    try:
+        subscribed = {t for t, _ in node.get_subscriber_names_and_types_by_node(name, '/')}
+    except NodeNameNonExistentError:
+        return False
+    published = {t for t in topics if node.count_publishers(t) > 0}
+    return bool(published) and published <= subscribed
+
+
+def _finish_recorder(recorder: subprocess.Popen[bytes], output: str) -> str:
+    """Stop the recorder (it finishes the bag); return what went wrong, or ''."""
+    if recorder.poll() is None:
+        recorder.send_signal(signal.SIGINT)  # finishes the bag (metadata, last split)
+    if not _wait(recorder, 15.0):
+        return f'the recorder did not finish; run gaitctl bag recover {output}'
+    if recorder.returncode != 0:
+        return f'the recorder failed (exit {recorder.returncode})'
+    return ''
 
 
 def _wait(proc: subprocess.Popen[bytes], timeout: float) -> bool:
@@ -84,6 +169,7 @@ def _wait(proc: subprocess.Popen[bytes], timeout: float) -> bool:
     return True
 
 
+# --- the goal ---------------------------------------------------------------------------
 def _spin_until(executor: Any, future: Any, timeout: float | None) -> bool:
     """Spin until ``future`` is done or ``timeout`` s pass; False on Ctrl-C."""
     deadline = None if timeout is None else time.monotonic() + timeout
@@ -95,63 +181,99 @@ def _spin_until(executor: Any, future: Any, timeout: float | None) -> bool:
     return True
 
 
-def _execute(args: argparse.Namespace) -> int:
-    """Send the goal, print feedback as a progress bar, print the result."""
+def _follow(executor: Any, future: Any, heard: list[float], deadline: float) -> str:
+    """
+    Spin until the result ``future`` is done; return why the wait ended.
+
+    'done', 'interrupted' (Ctrl-C), 'timeout' (``deadline`` passed) or 'silent' (nothing
+    heard from the planner, ``heard[0]`` being the last time, for ``FEEDBACK_SILENCE`` s).
+    """
+    try:
+        while not future.done():
+            now = time.monotonic()
+            if now >= deadline:
+                return 'timeout'
+            if now - heard[0] > FEEDBACK_SILENCE:
+                return 'silent'
+            executor.spin_once(timeout_sec=0.1)
+    except KeyboardInterrupt:
+        return 'interrupted'
+    return 'done'
+
+
+def _run_goal(node: Any, client: Any, args: argparse.Namespace, deadline: float) -> Any:
+    """Send the goal, print feedback as a progress bar, return the result."""
     from gait_interfaces.action import ExecuteGait
-    from rclpy.action import ActionClient
     from rclpy.executors import SingleThreadedExecutor
 
     # With --json, stdout carries only the result; the progress goes to stderr.
     stream = sys.stderr if args.json else sys.stdout
     interactive = stream.isatty()
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    last_line = ['']
+    heard = [time.monotonic()]
+
+    def on_feedback(msg: Any) -> None:
+        heard[0] = time.monotonic()
+        fb = msg.feedback
+        if not fb.fiber_coordinates:  # a heartbeat before the plan: nothing to show yet
+            return
+        line = f'cycle {fb.cycle} {progress_bar(fb.progress)}  predicted ' \
+               f'{_pose(fb.fiber_coordinates, fb.predicted_pose)}'
+        if fb.measured_available:
+            line += f'  measured {_pose(fb.fiber_coordinates, fb.measured_pose)}'
+        if interactive:
+            print('\r' + line, end='', flush=True, file=stream)
+        elif line.split(']')[0] != last_line[0].split(']')[0]:
+            print(line, flush=True, file=stream)
+        last_line[0] = line
+
     try:
-        with ros_node('gaitctl_execute') as node:
-            client = ActionClient(node, ExecuteGait, f'{args.planner}/execute_gait')
-            if not client.wait_for_server(timeout_sec=10.0):
-                raise GaitctlError(f'action {args.planner}/execute_gait not available (is '
-                                   'the suite running? try: gaitctl up ROBOT --mock).')
-            executor = SingleThreadedExecutor(context=node.context)
-            executor.add_node(node)
-            last_line = ['']
-
-            def on_feedback(msg: Any) -> None:
-                fb = msg.feedback
-                line = f'cycle {fb.cycle} {progress_bar(fb.progress)}  predicted ' \
-                       f'{_pose(fb.fiber_coordinates, fb.predicted_pose)}'
-                if fb.measured_available:
-                    line += f'  measured {_pose(fb.fiber_coordinates, fb.measured_pose)}'
-                if interactive:
-                    print('\r' + line, end='', flush=True, file=stream)
-                elif line.split(']')[0] != last_line[0].split(']')[0]:
-                    print(line, flush=True, file=stream)
-                last_line[0] = line
-
-            goal = fill_request(ExecuteGait.Goal(), args)
-            send = client.send_goal_async(goal, feedback_callback=on_feedback)
-            # Ctrl-C before the answer still cancels the goal once it is accepted.
-            interrupted = not _spin_until(executor, send, 30.0)
+        goal = fill_request(ExecuteGait.Goal(), args)
+        send = client.send_goal_async(goal, feedback_callback=on_feedback)
+        # Ctrl-C before the answer still cancels the goal once it is accepted.
+        interrupted = not _spin_until(executor, send, _remaining(deadline, 30.0))
+        if interrupted:
+            _spin_until(executor, send, 5.0)
+        handle = send.result() if send.done() else None
+        if handle is None:
             if interrupted:
-                _spin_until(executor, send, 5.0)
-            handle = send.result() if send.done() else None
-            if handle is None or not handle.accepted:
-                if interrupted:
-                    raise GaitctlError('interrupted before the planner accepted the goal.')
-                raise GaitctlError('the planner rejected the goal.')
-            result_future = handle.get_result_async()
-            if interrupted or not _spin_until(executor, result_future, None):
-                print('\ngaitctl execute: canceling (the robot holds)...', file=sys.stderr)
-                _spin_until(executor, handle.cancel_goal_async(), 5.0)
-                _spin_until(executor, result_future, 10.0)
-            if interactive and last_line[0]:
-                print(file=stream)
-            executor.remove_node(node)
-            executor.shutdown()
-            if not result_future.done():
-                raise GaitctlError('no result from the planner.')
-            result = result_future.result().result
-    except GaitctlError as exc:
-        print(f'gaitctl execute: {exc}', file=sys.stderr)
-        return 1
+                raise GaitctlError('interrupted before the planner accepted the goal.')
+            raise GaitctlError(f'the planner {args.planner} did not answer the goal (is it '
+                               'running?).')
+        if not handle.accepted:
+            raise GaitctlError('the planner rejected the goal.')
+        result_future = handle.get_result_async()
+        heard[0] = time.monotonic()
+        why = 'interrupted' if interrupted else _follow(executor, result_future, heard,
+                                                        deadline)
+        if interactive and last_line[0]:
+            print(file=stream)
+        if why == 'silent':
+            # A stalled planner that wakes up must not go on with the goal: ask it to cancel.
+            _spin_until(executor, handle.cancel_goal_async(), 1.0)
+            raise GaitctlError(
+                f'the planner {args.planner} is gone or stalled: no feedback for '
+                f'{FEEDBACK_SILENCE:g} s; the goal was given up (gaitctl stop holds the '
+                'robot if it still moves).')
+        if why in ('interrupted', 'timeout'):
+            if why == 'timeout':
+                print(f'gaitctl execute: no result within --timeout {args.timeout:g} s.',
+                      file=sys.stderr)
+            print('gaitctl execute: canceling (the robot holds)...', file=sys.stderr)
+            _spin_until(executor, handle.cancel_goal_async(), 5.0)
+            _spin_until(executor, result_future, 10.0)
+        if not result_future.done():
+            raise GaitctlError(f'no result from the planner {args.planner}.')
+        return result_future.result().result
+    finally:
+        executor.remove_node(node)
+        executor.shutdown()
+
+
+def _print_result(args: argparse.Namespace, result: Any) -> int:
+    """Print the result (as JSON with ``--json``); return the exit code."""
     if args.json:
         print_json(message_to_dict(result))
         return 0 if result.success else 1

@@ -53,6 +53,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=record)
 
 
+def _announce(ready: threading.Event, stop: threading.Event, output: Path) -> None:
+    while not ready.wait(0.1):
+        if stop.is_set():
+            return
+    print(f'gaitctl record: recording into {output} (Ctrl-C to stop)', file=sys.stderr)
+
+
 def record(args: argparse.Namespace) -> int:
     """Record until Ctrl-C, SIGTERM or --duration; 1 when the bag fails."""
     from gait_executor.bag import BagError
@@ -68,14 +75,18 @@ def record(args: argparse.Namespace) -> int:
             output=args.out or Path(default_bag_name()), topics=topics or DEFAULT_TOPICS,
             all_topics=args.all, max_split_duration=args.max_split_duration,
             custom_data=context, robot_config=args.robot_config)
-        stop = threading.Event()
+        stop, ready = threading.Event(), threading.Event()
         previous = {sig: signal.signal(sig, lambda *_: stop.set())
                     for sig in (signal.SIGINT, signal.SIGTERM)}
         try:
-            print(f'gaitctl record: recording into {settings.output} (Ctrl-C to stop)',
-                  file=sys.stderr)
-            result = run_recorder(settings, duration=args.duration, stop=stop)
+            # Said once the bag is open (run_recorder sets ready), never before a failure.
+            announce = threading.Thread(target=_announce, args=(ready, stop, settings.output),
+                                        daemon=True)
+            announce.start()
+            result = run_recorder(settings, duration=args.duration, stop=stop, ready=ready)
         finally:
+            stop.set()
+            announce.join(1.0)
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
     except (BagError, ValueError) as err:

@@ -568,3 +568,27 @@ def test_execute_record_checks_the_recorder_before_the_goal(spawn, ros_domain_id
     finally:
         probe.close()
     suite.stop(timeout=20.0)
+
+
+def test_execute_timeout_bounds_the_whole_execution(spawn, ros_domain_id, rclpy_context,
+                                                    wait_until):
+    """``gaitctl execute --timeout S``: past S seconds the goal is canceled, the robot holds."""
+    from gait_interfaces.msg import ExecutorState
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    try:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+        # 3 cycles of 4 s: far longer than the 6 s allowed.
+        client = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '3',
+                          '--period', '4.0', '--timeout', '6')
+        _wait_running(probe, wait_until, 'KD_phi1', 'the goal running')
+        wait_until(lambda: not client.alive(), 30, what='gaitctl execute to give up')
+        assert client.popen.returncode == 1, client.output()
+        assert 'no result within --timeout 6 s' in client.output(), client.output()
+        assert 'canceled at t =' in client.output(), client.output()
+        assert probe.states[-1].mode == ExecutorState.MODE_HOLDING
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)

@@ -214,7 +214,7 @@ class ExecuteGaitServer:
         return GoalResponse.ACCEPT
 
     def handle_accepted_callback(self, handle: Any) -> None:
-        """Number an accepted goal (the newest wins, in order of acceptance), then execute it."""
+        """Give an accepted goal its serial number (acceptance order), then execute it."""
         with self._newest_lock:
             self._newest += 1
             self._serials[bytes(handle.goal_id.uuid)] = self._newest

@@ -137,13 +137,22 @@ def _start_recorder(node: Any, output: str, deadline: float) -> subprocess.Popen
 
 def _recording(node: Any, name: str, topics: tuple[str, ...]) -> bool:
     """Return True once the recorder ``name`` subscribes to every suite topic on the graph."""
+    from gait_executor.bag import BagError
+    from gait_executor.recorder import import_message_class
     from rclpy.node import NodeNameNonExistentError
 
     try:
         subscribed = {t for t, _ in node.get_subscriber_names_and_types_by_node(name, '/')}
     except NodeNameNonExistentError:
         return False
-    published = {t for t in topics if node.count_publishers(t) > 0}
+    published = set()
+    for topic, types in node.get_topic_names_and_types():
+        if topic in topics and node.count_publishers(topic) > 0:
+            try:  # the recorder skips a topic whose type is not installed
+                import_message_class(types[0])
+            except BagError:
+                continue
+            published.add(topic)
     return bool(published) and published <= subscribed
 
 

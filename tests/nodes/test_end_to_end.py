@@ -29,7 +29,7 @@ def _sec(stamp):
 class Probe:
     """A node recording /odom, /joint_states and the latched trajectory; an action client."""
 
-    def __init__(self, context):
+    def __init__(self, context, name='e2e_probe'):
         import rclpy
         from gait_interfaces.action import ExecuteGait
         from gait_interfaces.msg import ExecutorState
@@ -40,7 +40,7 @@ class Probe:
         from sensor_msgs.msg import JointState
         from trajectory_msgs.msg import JointTrajectory
 
-        self.node = rclpy.create_node('e2e_probe', context=context)
+        self.node = rclpy.create_node(name, context=context)
         self.odom, self.joints, self.trajectories, self.states = [], [], [], []
         self.commands = []
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -334,3 +334,305 @@ def test_vi_snakeboard_second_goal_is_predicted_from_the_momentum_the_first_left
         probe.close()
     suite.stop(timeout=20.0)
     assert suite.popen.returncode == 0, suite.output()
+
+
+def _stamp_ns(stamp):
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def _burst(probes, wait_until, gaits):
+    """
+    Send one ExecuteGait goal (1 cycle) per gait, back to back, round-robin over ``probes``.
+
+    One probe sends its goals in one go on its spinning thread (no wait between them); several
+    probes send at the same time, each from its own thread. Returns ``(probe, label, handle)``
+    per goal (label ``GAIT#k``, k = the index in ``gaits``), each probe's in sending order, and
+    the feedback received per label.
+    """
+    labels = [f'{gait}#{k}' for k, gait in enumerate(gaits)]
+    mine = {id(p): [lb for k, lb in enumerate(labels) if probes[k % len(probes)] is p]
+            for p in probes}
+    feedbacks, futures = {}, {}
+
+    def send_all(probe):
+        def fire():
+            return [probe.client.send_goal_async(
+                probe.goal_type(robot='sim_vi_snakeboard', gait=label.split('#')[0],
+                                cycles=1, period=2.0),
+                feedback_callback=lambda msg, lb=label: feedbacks.setdefault(lb, []).append(msg))
+                for label in mine[id(probe)]]
+        futures[id(probe)] = probe.on_spin_thread(fire)
+
+    for probe in probes:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+    wait_until(lambda: probes[0].joints, 30, what='/joint_states from the mock bridge')
+    threads = [threading.Thread(target=send_all, args=(p,)) for p in probes]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(15.0)
+    goals = []
+    for probe in probes:
+        for label, future in zip(mine[id(probe)], futures[id(probe)], strict=True):
+            wait_until(future.done, 20, what=f'the goal response for {label}')
+            assert future.result().accepted, label
+            goals.append((probe, label, future.result()))
+    return goals, feedbacks
+
+
+def _check_newest_wins(goals, feedbacks, wait_until):
+    """
+    Assert that only the goal accepted last runs (the test then cancels it).
+
+    Every other goal of the burst ends aborted, preempted by a newer goal.
+    """
+    from action_msgs.msg import GoalStatus
+
+    newest = max(goals, key=lambda g: _stamp_ns(g[2].stamp))
+    probe, label, handle = newest
+    wait_until(lambda: feedbacks.get(label), 40, what=f'feedback of the newest goal {label}')
+    cancel = probe.on_spin_thread(handle.cancel_goal_async)
+    wait_until(cancel.done, 20, what='the cancel response')
+    outcomes = {}
+    for probe, lb, goal in goals:
+        future = probe.on_spin_thread(goal.get_result_async)
+        wait_until(future.done, 40, what=f'the result of {lb}')
+        outcomes[lb] = (future.result().status, future.result().result.message)
+    for _, lb, goal in goals:
+        status, message = outcomes[lb]
+        if goal is handle:
+            assert status == GoalStatus.STATUS_CANCELED, (lb, outcomes)
+            assert message.startswith('canceled'), (lb, outcomes)
+        else:
+            assert status == GoalStatus.STATUS_ABORTED, (lb, outcomes)
+            assert 'preempted by a newer goal' in message, (lb, outcomes)
+
+
+def test_goal_bursts_of_2_to_5_from_one_client_and_from_several_the_newest_wins(
+        spawn, ros_domain_id, rclpy_context, wait_until):
+    """
+    Bursts of goals sent with no wait between them: only the goal accepted last runs.
+
+    From one client that is the last one sent (its goals arrive, and are accepted, in sending
+    order); from several clients (each its own DDS participant) it is the goal with the latest
+    acceptance stamp. Three rounds of bursts of 2 to 5 goals from one client, then bursts of 2
+    to 5 goals spread over three clients.
+    """
+    import rclpy
+    from rclpy.context import Context
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    contexts = []
+    others = []
+    try:
+        for _ in range(3):
+            for n in (2, 3, 4, 5):
+                goals, feedbacks = _burst([probe], wait_until,
+                                          [f'KD_phi{1 + k % 3}' for k in range(n)])
+                stamps = [_stamp_ns(h.stamp) for _, _, h in goals]
+                assert stamps == sorted(stamps), f'burst of {n}: accepted out of sending order'
+                _check_newest_wins(goals, feedbacks, wait_until)
+        for k in range(2):
+            context = Context()
+            rclpy.init(context=context, domain_id=ros_domain_id)
+            contexts.append(context)
+            others.append(Probe(context, name=f'e2e_probe_{k + 1}'))
+        for n in (2, 3, 4, 5):
+            goals, feedbacks = _burst([probe, *others], wait_until,
+                                      [f'KD_phi{1 + k % 3}' for k in range(n)])
+            _check_newest_wins(goals, feedbacks, wait_until)
+        assert suite.alive()
+    finally:
+        for p in (probe, *others):
+            p.close()
+        for context in contexts:
+            rclpy.shutdown(context=context)
+    suite.stop(timeout=20.0)
+
+
+def _gaitctl(spawn, *args):
+    exe = shutil.which('gaitctl')
+    assert exe, 'gaitctl is not on PATH (run the tests with scripts/env)'
+    return spawn([exe, *args])
+
+
+def _wait_running(probe, wait_until, gait, what):
+    from gait_interfaces.msg import ExecutorState
+
+    wait_until(lambda: probe.states and probe.states[-1].mode == ExecutorState.MODE_RUNNING
+               and probe.states[-1].trajectory_id.endswith(f'-{gait}'), 40, what=what)
+
+
+def test_execute_ends_naming_the_node_when_the_executor_the_bridge_or_the_planner_dies(
+        ros_process, spawn, rclpy_context, wait_until):
+    """
+    ``kill -9`` of a node during ``gaitctl execute --cycles 3``: the client ends, exit 1, and
+    says which node is gone (the planner aborts the goal when the executor's ~/state or the
+    bridge's /joint_states go silent; the client itself tells a dead planner by the silence of
+    its feedback). One set of nodes, the dead one restarted between the cases.
+    """
+    from gait_interfaces.msg import ExecutorState
+
+    robot = ('--ros-args', '-p', 'robot:=sim_vi_snakeboard')
+    planner = ros_process('gait_planner', 'planner_node', *robot)
+    executor = ros_process('gait_executor', 'executor_node', *robot)
+    bridge = ros_process('servo_bridge', 'mock_bridge_node', *robot)
+    probe = Probe(rclpy_context)
+    try:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+
+        def run_and_kill(gait, node):
+            client = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', gait, '--cycles', '3',
+                              '--period', '2.0')
+            _wait_running(probe, wait_until, gait, f'{gait} running')
+            node.signal(signal.SIGKILL)
+            wait_until(lambda: not client.alive(), 30, what='gaitctl execute to end')
+            assert client.popen.returncode == 1, client.output()
+            return client.output()
+
+        # The executor dies: the planner aborts the goal, naming it.
+        out = run_and_kill('KD_phi1', executor)
+        assert 'the executor /gait_executor is gone' in out, out
+        # (A new executor would take the latched trajectory while it is not over yet.)
+        traj = probe.trajectories[-1]
+        _, t, _ = _trajectory_table(traj)
+        end = _sec(traj.header.stamp) + t[-1]
+        wait_until(lambda: time.time() > end + 0.5, 20, what='the trajectory to be over')
+        ros_process('gait_executor', 'executor_node', *robot)
+        # The bridge dies: the goal aborts, naming it, and the executor holds.
+        out = run_and_kill('KD_phi2', bridge)
+        assert 'the bridge /mock_bridge is gone' in out, out
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_HOLDING, 10,
+                   what='the executor holding')
+        ros_process('servo_bridge', 'mock_bridge_node', *robot)
+        n = len(probe.joints)
+        wait_until(lambda: len(probe.joints) > n, 30, what='/joint_states again')
+        # The planner dies: gaitctl execute notices the silence of the feedback.
+        out = run_and_kill('KD_phi3', planner)
+        assert 'the planner /gait_planner is gone' in out, out
+    finally:
+        probe.close()
+
+
+def test_a_goal_paused_longer_than_its_trajectory_stays_alive_and_follows_the_executor(
+        spawn, ros_domain_id, rclpy_context, wait_until):
+    """
+    The executor paused for longer than the trajectory plus 10 s (where the goal used to abort
+    while the executor stayed paused), then resumed: the goal lives on and succeeds, and its
+    feedback progress is the executor's, frozen while paused.
+    """
+    from gait_interfaces.msg import ExecutorState
+    from std_srvs.srv import Trigger
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    services = {name: probe.on_spin_thread(
+        lambda name=name: probe.node.create_client(Trigger, f'/gait_executor/{name}'))
+        for name in ('pause', 'resume')}
+
+    def trigger(name):  # as gaitctl pause / resume do (their start-up is slower)
+        assert services[name].wait_for_service(timeout_sec=20.0), name
+        future = probe.on_spin_thread(lambda: services[name].call_async(Trigger.Request()))
+        wait_until(future.done, 20, what=f'the answer of ~/{name}')
+        return future.result()
+
+    try:
+        feedback = []
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+        goal = probe.goal_type(robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1, period=1.0)
+        sent = probe.on_spin_thread(lambda: probe.client.send_goal_async(
+            goal, feedback_callback=lambda msg: feedback.append((time.monotonic(), msg))))
+        wait_until(sent.done, 20, what='goal response')
+        handle = sent.result()
+        result = probe.on_spin_thread(handle.get_result_async)
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_RUNNING
+                   and probe.states[-1].progress > 0.1, 30, what='the trajectory under way')
+        assert trigger('pause').success
+        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_PAUSED, 10,
+                   what='the executor paused')
+        paused_at = time.monotonic()
+        traj = probe.trajectories[-1]
+        _, t, _ = _trajectory_table(traj)
+        # The old deadline: the trajectory's end plus 10 s plus its duration again.
+        wait_until(lambda: time.time() > _sec(traj.header.stamp) + 2 * t[-1] + 11.0, 40,
+                   what='the old deadline to pass')
+        assert not result.done(), result.result().result.message
+        assert probe.states[-1].mode == ExecutorState.MODE_PAUSED
+        # While paused, the feedback reports the executor's (frozen) progress.
+        frozen = [fb.feedback.progress for stamp, fb in feedback if stamp > paused_at + 1.0]
+        assert len(frozen) > 10
+        assert max(frozen) == min(frozen) < 1.0
+        assert frozen[0] == pytest.approx(probe.states[-1].progress, abs=1e-9)
+        assert trigger('resume').success
+        wait_until(result.done, 30, what='the result after the resume')
+        assert result.result().result.success, result.result().result.message
+        assert feedback[-1][1].feedback.progress == 1.0
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)
+
+
+def test_execute_record_checks_the_recorder_before_the_goal(spawn, ros_domain_id,
+                                                            rclpy_context, wait_until,
+                                                            tmp_path):
+    """
+    ``gaitctl execute --record DIR``: a bag that cannot be created fails the command before
+    any goal is sent (nothing moves); a good DIR records the execution.
+    """
+    from gait_executor.bag import BagReader
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    try:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+        (tmp_path / 'a_file').write_text('not a directory')
+        bad = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '1',
+                       '--record', str(tmp_path / 'a_file' / 'bag'))
+        wait_until(lambda: not bad.alive(), 40, what='gaitctl execute --record to fail')
+        assert bad.popen.returncode == 1, bad.output()
+        assert 'the recorder could not start' in bad.output(), bad.output()
+        assert 'no goal was sent' in bad.output(), bad.output()
+        time.sleep(1.0)  # a trajectory, had one been published, would have arrived by now
+        assert not probe.trajectories, 'a goal was executed although recording failed'
+        assert all(not s.trajectory_id for s in probe.states)
+        # A good directory: the goal runs once the recorder records, and the bag has it.
+        bag = tmp_path / 'bag'
+        good = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '1',
+                        '--period', '1.0', '--record', str(bag))
+        wait_until(lambda: not good.alive(), 60, what='gaitctl execute --record')
+        assert good.popen.returncode == 0, good.output()
+        with BagReader(bag) as reader:
+            counts = reader.message_counts()
+        assert counts.get('/gait_planner/joint_trajectory') == 1, counts
+        assert counts.get('/joint_commands', 0) > 100, counts
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)
+
+
+def test_execute_timeout_bounds_the_whole_execution(spawn, ros_domain_id, rclpy_context,
+                                                    wait_until):
+    """``gaitctl execute --timeout S``: past S seconds the goal is canceled, the robot holds."""
+    from gait_interfaces.msg import ExecutorState
+
+    suite = _up(spawn, 'sim_vi_snakeboard')
+    probe = Probe(rclpy_context)
+    try:
+        assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
+        wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
+        # 3 cycles of 4 s: far longer than the 6 s allowed.
+        client = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '3',
+                          '--period', '4.0', '--timeout', '6')
+        _wait_running(probe, wait_until, 'KD_phi1', 'the goal running')
+        wait_until(lambda: not client.alive(), 30, what='gaitctl execute to give up')
+        assert client.popen.returncode == 1, client.output()
+        assert 'no result within --timeout 6 s' in client.output(), client.output()
+        assert 'canceled at t =' in client.output(), client.output()
+        assert probe.states[-1].mode == ExecutorState.MODE_HOLDING
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)

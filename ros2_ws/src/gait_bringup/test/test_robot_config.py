@@ -101,7 +101,8 @@ def test_robot_must_match_file_stem(tmp_path):
     data['robot'] = 'other'
     path = tmp_path / 'mine.yaml'
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(RobotConfigError, match=r"^robot: must equal the file stem 'mine'"):
+    with pytest.raises(RobotConfigError,
+                       match=r"^/\S+/mine\.yaml: robot: must equal the file stem 'mine'"):
         load_robot(str(path))
 
 

@@ -13,9 +13,21 @@ settings, and a ``hardware`` section for the serial bridge. The hardware section
 as a raw mapping plus its ``protocol``; its details are parsed by
 ``servo_bridge.hardware_config.parse_hardware``.
 
+The file is checked against its system before anything uses it: each joint names one of the
+system's base variables (the joints are kept in the system's base-variable order, whatever
+their order in the file), every base variable has its joint, ``parameter_set`` is one of the
+system's sets, the ``parameters`` are the system's, and every number is finite and within a
+sane range (:data:`PARAMETER_RANGE` for the physical parameters, :data:`MAX_MAGNITUDE` for
+joint values).
+
+Files are read by :func:`read_yaml` only: at most :data:`MAX_FILE_BYTES`, UTF-8 text, no
+anchors or aliases (so no "billion laughs"), no duplicate keys, nesting at most
+:data:`MAX_DEPTH` deep, at most :data:`MAX_NODES` values.
+
 Pure Python (no rclpy): :func:`load_robot` returns a frozen :class:`RobotConfig` or raises
-:class:`RobotConfigError` with a message naming the key path, e.g.
-``"joints[1].limits.velocity: must be > 0, got -1.0."``.
+:class:`RobotConfigError` with a one-line message naming the file and the key path, e.g.
+``"/path/robot.yaml: joints[1].limits.velocity: must be > 0, got -1.0."`` (values are shown
+elided, never in full).
 """
 
 from __future__ import annotations
@@ -26,6 +38,7 @@ import functools
 import math
 import os
 from pathlib import Path
+import reprlib
 from typing import Any
 
 import yaml
@@ -36,15 +49,23 @@ __all__ = [
     'CONFIG_DIR_ENV',
     'KNOWN_PROTOCOLS',
     'KNOWN_SYSTEMS',
+    'MAX_DEPTH',
+    'MAX_FILE_BYTES',
+    'MAX_NODES',
+    'MAX_MAGNITUDE',
+    'PARAMETER_RANGE',
     'JointConfig',
     'JointLimits',
     'PlannerSettings',
     'RobotConfig',
     'RobotConfigError',
+    'brief',
     'config_dirs',
+    'is_robot_path',
     'list_robots',
     'load_robot',
     'parse_robot',
+    'read_yaml',
     'robot_path',
 ]
 
@@ -59,12 +80,31 @@ KNOWN_PROTOCOLS: tuple[str, ...] = ('maestro', 'ssc32', 'roboclaw', 'mock')
 #: core's description when it loads the model.
 KNOWN_SYSTEMS: tuple[str, ...] = SYSTEM_IDS
 
+#: Largest robot file read, in bytes (the shipped files have 1-2 KiB).
+MAX_FILE_BYTES = 256 * 1024
+#: Deepest nesting of mappings and lists in a robot file (the schema needs 4).
+MAX_DEPTH = 16
+#: Most YAML nodes (scalars, lists, mappings) in a robot file (a shipped one has ~150):
+#: PyYAML needs seconds for a few hundred thousand.
+MAX_NODES = 10_000
+#: Range of a physical parameter (SI units: m, kg, kg m^2) that must be > 0; one that may be
+#: zero (a point mass) ranges from 0 to the same maximum. Outside it the twin's mechanics
+#: overflow or turn singular (1e200 overflows when the model is instantiated).
+PARAMETER_RANGE: tuple[float, float] = (1e-3, 1e3)
+#: Largest magnitude of any other number of a robot file (joint limits, offsets, scales).
+MAX_MAGNITUDE = 1e6
+
 _PARSED: dict[tuple[str, str], RobotConfig] = {}
 _TOP_KEYS = frozenset({'robot', 'description', 'system', 'parameter_set', 'parameters',
                        'joints', 'planner', 'hardware'})
 _JOINT_KEYS = frozenset({'name', 'base_variable', 'scale', 'offset', 'direction', 'limits'})
 _LIMIT_KEYS = frozenset({'position', 'velocity', 'acceleration'})
 _PLANNER_KEYS = frozenset({'default_period', 'knot_spacing', 'max_cycles'})
+#: Units of parameters that cannot be negative (lengths, masses, inertias).
+_NONNEGATIVE_UNITS = frozenset({'m', 'kg', 'kg m^2'})
+#: The planner node's own bounds of its knot_spacing and max_cycles parameters.
+_MAX_KNOT_SPACING = 1.0
+_MAX_CYCLES = 100_000
 
 
 class RobotConfigError(ValueError):
@@ -190,6 +230,45 @@ def list_robots() -> list[str]:
     return sorted(ids)
 
 
+def brief(value: Any, limit: int = 60) -> str:
+    """
+    Return a short repr of a value for an error message (elided, one line, bounded).
+
+    Containers show their first few items, long strings their ends, huge integers their size:
+    a message never echoes a file's content.
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f'an integer of about {int(value.bit_length() * math.log10(2))} digits'
+    try:
+        text = _REPR.repr(value)
+    except Exception:  # a repr that fails (or overflows) says only the type
+        text = f'<{type(value).__name__}>'
+    return _clip(text, limit)
+
+
+def _clip(text: str, limit: int) -> str:
+    """Return text on one line, elided to ``limit`` characters."""
+    text = ' '.join(text.split())
+    return text if len(text) <= limit else f'{text[:limit - 3]}...'
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 2, 40, 40
+_REPR.maxlist = _REPR.maxtuple = _REPR.maxdict = _REPR.maxset = 4
+
+
+def _where(path: Path | str) -> str:
+    """Return a file path for a message (elided in the middle when very long)."""
+    text = str(path)
+    return text if len(text) <= 200 else f'{text[:100]}...{text[-97:]}'
+
+
+def is_robot_path(robot_id_or_path: str | os.PathLike[str]) -> bool:
+    """Return True when a robot argument is a file path (ends in .yaml/.yml or has a /)."""
+    text = str(robot_id_or_path)
+    return text.endswith(('.yaml', '.yml')) or os.sep in text
+
+
 def robot_path(robot_id: str) -> Path:
     """
     Return the file of a robot id.
@@ -197,13 +276,13 @@ def robot_path(robot_id: str) -> Path:
     :raises RobotConfigError: When no directory holds ``<robot_id>.yaml`` (lists the known).
     """
     if not robot_id or '/' in robot_id or robot_id.startswith('.'):
-        raise RobotConfigError(f'robot: not a robot id: {robot_id!r}.')
+        raise RobotConfigError(f'robot: not a robot id: {brief(robot_id)}.')
     for d in config_dirs():
         candidate = d / f'{robot_id}.yaml'
         if candidate.is_file():
             return candidate
     raise RobotConfigError(
-        f'robot: unknown robot {robot_id!r}; known robots: {", ".join(list_robots())}.')
+        f'robot: unknown robot {brief(robot_id)}; known robots: {", ".join(list_robots())}.')
 
 
 def load_robot(robot_id_or_path: str | os.PathLike[str]) -> RobotConfig:
@@ -212,35 +291,144 @@ def load_robot(robot_id_or_path: str | os.PathLike[str]) -> RobotConfig:
 
     :param robot_id_or_path: A robot id (file stem in :func:`config_dirs`) or a path to a file.
     :returns: The validated configuration.
-    :raises RobotConfigError: On a missing file, bad YAML or any schema violation.
+    :raises RobotConfigError: On a missing, oversized or unreadable file, bad YAML or any
+        schema violation; the one-line message starts with the file.
     """
     text = str(robot_id_or_path)
-    if text.endswith(('.yaml', '.yml')) or os.sep in text:
+    if is_robot_path(text):
         path = Path(text)
         if not path.is_file():
-            raise RobotConfigError(f'robot: no such file: {text!r}.')
+            raise RobotConfigError(f'robot: no such file: {brief(text, 200)}.')
     else:
         path = robot_path(text)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise RobotConfigError(f'{path}: cannot read: {exc}') from exc
+    text = _read_text(path)
     key = (str(path), text)  # keyed by content: an edited file is parsed again
     cached = _PARSED.get(key)
     if cached is not None:
         return cached
+    data = _parse_yaml(text, path)
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise RobotConfigError(f'{path}: not valid YAML: {exc}') from exc
-    config = parse_robot(data, path=path)
-    if config.robot != path.stem:
-        raise RobotConfigError(
-            f'robot: must equal the file stem {path.stem!r}, got {config.robot!r}.')
+        config = parse_robot(data, path=path)
+        if config.robot != path.stem:
+            raise _fail('robot', f'must equal the file stem {brief(path.stem)}, got '
+                        f'{brief(config.robot)}')
+    except RobotConfigError as exc:
+        raise RobotConfigError(f'{_where(path)}: {exc}') from None
     if len(_PARSED) > 64:
         _PARSED.clear()
     _PARSED[key] = config
     return config
+
+
+# --- safe YAML reading -----------------------------------------------------------------------
+
+
+def read_yaml(path: str | os.PathLike[str]) -> Any:
+    """
+    Read a YAML file of the suite safely and return its data.
+
+    At most :data:`MAX_FILE_BYTES` are read; the file must be UTF-8 text without NUL bytes;
+    anchors and aliases (``&a``, ``*a``: the "billion laughs" expansion), duplicate keys,
+    tags other than YAML's standard ones, nesting deeper than :data:`MAX_DEPTH` and more
+    than :data:`MAX_NODES` values are refused.
+
+    :raises RobotConfigError: With a one-line message naming the file and, where YAML gives
+        it, the line.
+    """
+    path = Path(path)
+    return _parse_yaml(_read_text(path), path)
+
+
+def _read_text(path: Path) -> str:
+    try:
+        with path.open('rb') as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise RobotConfigError(f'{_where(path)}: cannot read: {exc.strerror or exc}.') from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise RobotConfigError(f'{_where(path)}: larger than {MAX_FILE_BYTES} bytes; a robot '
+                               'file has a few kilobytes.')
+    try:
+        text = raw.decode('utf-8')
+    except UnicodeDecodeError as exc:
+        raise RobotConfigError(f'{_where(path)}: not UTF-8 text (byte {exc.start}); is it a '
+                               'binary file?') from None
+    if '\x00' in text:
+        line = text.count('\n', 0, text.index('\x00')) + 1
+        raise RobotConfigError(f'{_where(path)}: line {line}: NUL byte; is it a binary file?')
+    return text
+
+
+class _YamlRefused(yaml.MarkedYAMLError):
+    """A YAML construct robot files never need (anchor, alias, duplicate key, deep nesting)."""
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader without anchors, aliases or duplicate keys, with a nesting cap."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._depth = 0
+        self._nodes = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            raise _YamlRefused(problem='aliases (*name) are not allowed in a robot file',
+                               problem_mark=event.start_mark)
+        if getattr(event, 'anchor', None) is not None:
+            raise _YamlRefused(problem='anchors (&name) are not allowed in a robot file',
+                               problem_mark=event.start_mark)
+        self._depth += 1
+        self._nodes += 1
+        if self._depth > MAX_DEPTH:
+            raise _YamlRefused(problem=f'nested deeper than {MAX_DEPTH} levels',
+                               problem_mark=event.start_mark)
+        if self._nodes > MAX_NODES:
+            raise _YamlRefused(problem=f'more than {MAX_NODES} values',
+                               problem_mark=event.start_mark)
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+        if isinstance(node, yaml.MappingNode):
+            seen: set[Any] = set()
+            for key_node, _ in node.value:
+                if isinstance(key_node, yaml.ScalarNode):
+                    key = (key_node.tag, key_node.value)
+                    if key in seen:
+                        raise _YamlRefused(problem=f'duplicate key {brief(key_node.value)}',
+                                           problem_mark=key_node.start_mark)
+                    seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _parse_yaml(text: str, path: Path) -> Any:
+    loader = _StrictLoader(text)
+    try:
+        return loader.get_single_data()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        problem = exc.problem or exc.context or type(exc).__name__
+        where = f'line {mark.line + 1}: ' if mark is not None else ''
+        raise RobotConfigError(f'{_where(path)}: {where}not valid YAML: '
+                               f'{_clip(problem, 120)}.') from None
+    except yaml.reader.ReaderError as exc:
+        line = text.count('\n', 0, max(0, exc.position)) + 1
+        char = exc.character if isinstance(exc.character, int) else ord(exc.character[:1] or
+                                                                           '\0')
+        raise RobotConfigError(f'{_where(path)}: line {line}: not valid YAML: unacceptable '
+                               f'character #x{char:04x}.') from None
+    except (yaml.YAMLError, ValueError, OverflowError, TypeError, RecursionError,
+            MemoryError) as exc:
+        # e.g. an integer of more digits than Python converts, an impossible date
+        reason = str(exc).split(':', 1)[0] or type(exc).__name__
+        raise RobotConfigError(f'{_where(path)}: not valid YAML: a value cannot be read: '
+                               f'{_clip(reason, 100)}.') from None
+    finally:
+        loader.dispose()
 
 
 # --- schema validation -----------------------------------------------------------------------
@@ -252,31 +440,44 @@ def _fail(key: str, message: str) -> RobotConfigError:
 
 def _mapping(value: Any, key: str) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
-        raise _fail(key, f'must be a mapping, got {type(value).__name__} {value!r}')
+        raise _fail(key, f'must be a mapping, got {type(value).__name__} {brief(value)}')
     return value
 
 
+def _key_label(key: Any) -> str:
+    """Return a mapping key for a key path: plain when a short identifier, else a brief repr."""
+    plain = isinstance(key, str) and key.isidentifier() and len(key) <= 40
+    return key if plain else brief(key, 40)
+
+
 def _unknown(mapping: Mapping[str, Any], allowed: frozenset[str], key: str) -> None:
-    extra = sorted(str(k) for k in mapping if k not in allowed)
+    extra = sorted(_key_label(k) for k in mapping if k not in allowed)
     if extra:
-        raise _fail(key, f'unknown key(s) {", ".join(extra)}; allowed: '
+        more = f' and {len(extra) - 3} more' if len(extra) > 3 else ''
+        raise _fail(key, f'unknown key(s) {", ".join(extra[:3])}{more}; allowed: '
                     f'{", ".join(sorted(allowed))}')
 
 
 def _string(value: Any, key: str, *, allow_empty: bool = False) -> str:
     if not isinstance(value, str) or (not allow_empty and not value.strip()):
-        raise _fail(key, f'must be a non-empty string, got {value!r}')
+        raise _fail(key, f'must be a non-empty string, got {brief(value)}')
     return value
 
 
-def _number(value: Any, key: str, *, positive: bool = False) -> float:
+def _number(value: Any, key: str, *, positive: bool = False,
+            bound: float = MAX_MAGNITUDE) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise _fail(key, f'must be a number, got {value!r}')
-    out = float(value)
+        raise _fail(key, f'must be a number, got {brief(value)}')
+    try:
+        out = float(value)
+    except OverflowError:
+        out = math.inf
     if not math.isfinite(out):
-        raise _fail(key, f'must be finite, got {value!r}')
+        raise _fail(key, f'must be finite, got {brief(value)}')
     if positive and out <= 0.0:
         raise _fail(key, f'must be > 0, got {out!r}')
+    if abs(out) > bound:
+        raise _fail(key, f'must be at most {bound:g} in magnitude, got {out:g}')
     return out
 
 
@@ -288,7 +489,7 @@ def _limits(value: Any, key: str) -> JointLimits:
             raise _fail(f'{key}.{name}', 'missing')
     position = limits['position']
     if not isinstance(position, Sequence) or isinstance(position, str) or len(position) != 2:
-        raise _fail(f'{key}.position', f'must be a pair [min, max], got {position!r}')
+        raise _fail(f'{key}.position', f'must be a pair [min, max], got {brief(position)}')
     low = _number(position[0], f'{key}.position[0]')
     high = _number(position[1], f'{key}.position[1]')
     if not low < high:
@@ -304,12 +505,16 @@ def _joint(value: Any, key: str) -> JointConfig:
         if name not in joint:
             raise _fail(f'{key}.{name}', 'missing')
     direction = joint.get('direction', 1)
-    if isinstance(direction, bool) or direction not in (1, -1):
-        raise _fail(f'{key}.direction', f'must be 1 or -1, got {direction!r}')
+    if isinstance(direction, bool) or not isinstance(direction, int) or \
+            direction not in (1, -1):
+        raise _fail(f'{key}.direction', f'must be 1 or -1, got {brief(direction)}')
+    scale = _number(joint.get('scale', 1.0), f'{key}.scale', positive=True)
+    if scale < 1.0 / MAX_MAGNITUDE:
+        raise _fail(f'{key}.scale', f'must be at least {1.0 / MAX_MAGNITUDE:g}, got {scale:g}')
     return JointConfig(
         name=_string(joint['name'], f'{key}.name'),
         base_variable=_string(joint['base_variable'], f'{key}.base_variable'),
-        scale=_number(joint.get('scale', 1.0), f'{key}.scale', positive=True),
+        scale=scale,
         offset=_number(joint.get('offset', 0.0), f'{key}.offset'),
         direction=int(direction),
         limits=_limits(joint['limits'], f'{key}.limits'))
@@ -318,23 +523,98 @@ def _joint(value: Any, key: str) -> JointConfig:
 def _planner(value: Any) -> PlannerSettings:
     if value is None:
         return PlannerSettings()
+    from gait_planner.gaits.base import MAX_PERIOD, MIN_PERIOD  # the gaits' own bounds
+
     planner = _mapping(value, 'planner')
     _unknown(planner, _PLANNER_KEYS, 'planner')
     defaults = PlannerSettings()
     max_cycles = planner.get('max_cycles', defaults.max_cycles)
-    if isinstance(max_cycles, bool) or not isinstance(max_cycles, int) or max_cycles < 1:
-        raise _fail('planner.max_cycles', f'must be an integer >= 1, got {max_cycles!r}')
-    return PlannerSettings(
-        default_period=_number(planner.get('default_period', defaults.default_period),
-                               'planner.default_period', positive=True),
-        knot_spacing=_number(planner.get('knot_spacing', defaults.knot_spacing),
-                             'planner.knot_spacing', positive=True),
-        max_cycles=max_cycles)
+    if isinstance(max_cycles, bool) or not isinstance(max_cycles, int) or \
+            not 1 <= max_cycles <= _MAX_CYCLES:
+        raise _fail('planner.max_cycles', f'must be an integer >= 1 and <= {_MAX_CYCLES}, '
+                    f'got {brief(max_cycles)}')
+    period = _number(planner.get('default_period', defaults.default_period),
+                     'planner.default_period', positive=True)
+    if not MIN_PERIOD <= period <= MAX_PERIOD:
+        raise _fail('planner.default_period', f'must be in [{MIN_PERIOD:g}, {MAX_PERIOD:g}] '
+                    f'seconds, got {period:g}')
+    spacing = _number(planner.get('knot_spacing', defaults.knot_spacing),
+                      'planner.knot_spacing', positive=True)
+    if spacing > _MAX_KNOT_SPACING:
+        raise _fail('planner.knot_spacing', f'must be at most {_MAX_KNOT_SPACING:g} s, got '
+                    f'{spacing:g}')
+    return PlannerSettings(default_period=period, knot_spacing=spacing, max_cycles=max_cycles)
+
+
+def _description(system: str) -> Any:
+    """Return the catalog description of a system (what the file is checked against)."""
+    from gait_planner.catalog import get_description
+    from gait_planner.errors import ModelError
+
+    try:
+        return get_description(system)
+    except ModelError as exc:
+        raise _fail('system', str(exc).rstrip('.')) from None
+
+
+def _parameter_set(value: Any, description: Any) -> str | None:
+    name = _string(value, 'parameter_set')
+    if name == 'default':
+        return None
+    if name not in description.parameter_sets:
+        known = ', '.join(['default', *description.parameter_sets])
+        raise _fail('parameter_set', f'unknown parameter set {brief(name)} of '
+                    f'{description.id}; known: {known}')
+    return name
+
+
+def _parameters(value: Any, description: Any) -> dict[str, float]:
+    raw = _mapping(value if value is not None else {}, 'parameters')
+    known = {p.name: p for p in description.parameters}
+    low_positive, high = PARAMETER_RANGE
+    out: dict[str, float] = {}
+    for name, item in raw.items():
+        key = f'parameters.{_key_label(name)}'
+        if name not in known:
+            raise _fail(key, f'not a parameter of {description.id}; its parameters: '
+                        f'{", ".join(known)}')
+        param = known[name]
+        number = _number(item, key)
+        if param.positive:
+            low = low_positive
+        else:
+            low = 0.0 if param.unit in _NONNEGATIVE_UNITS else -high
+        if not low <= number <= high:
+            unit = f' {param.unit}' if param.unit else ''
+            raise _fail(key, f'must be in [{low:g}, {high:g}]{unit}, got {number:g}')
+        out[name] = number
+    return out
+
+
+def _base_order(joints: tuple[JointConfig, ...], description: Any) -> tuple[JointConfig, ...]:
+    """Return the joints in the system's base-variable order (one joint per base variable)."""
+    base = tuple(description.base_names)
+    for i, joint in enumerate(joints):
+        if joint.base_variable not in base:
+            raise _fail(f'joints[{i}].base_variable',
+                        f'{brief(joint.base_variable)} is not a base variable of '
+                        f'{description.id}; its base variables: {", ".join(base)}')
+    named = {j.base_variable for j in joints}
+    missing = [b for b in base if b not in named]
+    if missing:
+        raise _fail('joints', f'{description.id} has {len(base)} base variable(s) '
+                    f'({", ".join(base)}), one joint each; no joint drives '
+                    f'{", ".join(missing)}')
+    return tuple(sorted(joints, key=lambda j: base.index(j.base_variable)))
 
 
 def parse_robot(data: Any, *, path: Path | None = None) -> RobotConfig:
     """
     Validate a robot configuration mapping (already parsed YAML) and return it as a record.
+
+    The joints are checked against the system's base variables and kept in their order
+    (``joints[i].base_variable`` says which base variable a joint drives); the parameters
+    and the parameter set against the system's.
 
     :param data: The mapping (see the module docstring for the schema).
     :param path: The file it came from, kept for messages and tools.
@@ -348,40 +628,39 @@ def parse_robot(data: Any, *, path: Path | None = None) -> RobotConfig:
     robot = _string(top['robot'], 'robot')
     system = _string(top['system'], 'system')
     if system not in KNOWN_SYSTEMS:
-        raise _fail('system', f'unknown system {system!r}; known systems: '
+        raise _fail('system', f'unknown system {brief(system)}; known systems: '
                     f'{", ".join(KNOWN_SYSTEMS)}')
-    parameter_set: str | None = top.get('parameter_set', 'default')
-    parameter_set = _string(parameter_set, 'parameter_set')
-    raw_params = _mapping(top.get('parameters') or {}, 'parameters')
-    parameters = {str(k): _number(v, f'parameters.{k}') for k, v in raw_params.items()}
     joints_value = top['joints']
     if not isinstance(joints_value, Sequence) or isinstance(joints_value, str) or \
             not joints_value:
-        raise _fail('joints', f'must be a non-empty list, got {joints_value!r}')
+        raise _fail('joints', f'must be a non-empty list, got {brief(joints_value)}')
     joints = tuple(_joint(j, f'joints[{i}]') for i, j in enumerate(joints_value))
     for attr in ('name', 'base_variable'):
         seen: set[str] = set()
         for i, j in enumerate(joints):
             value = getattr(j, attr)
             if value in seen:
-                raise _fail(f'joints[{i}].{attr}', f'duplicate {value!r}')
+                raise _fail(f'joints[{i}].{attr}', f'duplicate {brief(value)}')
             seen.add(value)
     hardware = _mapping(top['hardware'], 'hardware')
     protocol = _string(hardware.get('protocol'), 'hardware.protocol')
     if protocol not in KNOWN_PROTOCOLS:
-        raise _fail('hardware.protocol', f'unknown protocol {protocol!r}; known: '
+        raise _fail('hardware.protocol', f'unknown protocol {brief(protocol)}; known: '
                     f'{", ".join(KNOWN_PROTOCOLS)}')
     calibrated = hardware.get('calibrated', protocol == 'mock')
     if not isinstance(calibrated, bool):
-        raise _fail('hardware.calibrated', f'must be true or false, got {calibrated!r}')
+        raise _fail('hardware.calibrated', f'must be true or false, got {brief(calibrated)}')
+    description = _string(top.get('description', ''), 'description', allow_empty=True)
+    planner = _planner(top.get('planner'))
+    system_description = _description(system)
     return RobotConfig(
         robot=robot,
-        description=_string(top.get('description', ''), 'description', allow_empty=True),
+        description=description,
         system=system,
-        parameter_set=None if parameter_set == 'default' else parameter_set,
-        parameters=parameters,
-        joints=joints,
-        planner=_planner(top.get('planner')),
+        parameter_set=_parameter_set(top.get('parameter_set', 'default'), system_description),
+        parameters=_parameters(top.get('parameters'), system_description),
+        joints=_base_order(joints, system_description),
+        planner=planner,
         hardware=dict(hardware),
         protocol=protocol,
         calibrated=calibrated,

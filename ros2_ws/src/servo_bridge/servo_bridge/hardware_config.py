@@ -27,7 +27,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+import math
 from typing import Any
+
+from gait_planner.robot_config import brief
 
 __all__ = [
     'PROTOCOLS',
@@ -145,6 +148,8 @@ _SERVO_KEYS = ('joint', 'channel', 'center_us', 'us_per_rad', 'direction', 'min_
 _MOTOR_KEYS = ('joint', 'address', 'motor', 'counts_per_rev', 'gear_ratio', 'direction',
                'zero_offset', 'max_speed_qpps', 'accel_qpps2')
 _BAUDS = (1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400, 250000, 460800)
+#: Largest magnitude of a hardware number: what a 32-bit controller field holds.
+_MAX_MAGNITUDE = 2 ** 31 - 1
 
 
 def _fail(key: str, message: str) -> HardwareConfigError:
@@ -157,25 +162,30 @@ def _number(mapping: Mapping[str, Any], key: str, path: str, default: Any = None
     if value is None:
         raise _fail(f'{path}{key}', 'missing')
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise _fail(f'{path}{key}', f'must be a number, got {value!r}')
+        raise _fail(f'{path}{key}', f'must be a number, got {brief(value)}')
+    if isinstance(value, float) and not math.isfinite(value):
+        raise _fail(f'{path}{key}', f'must be finite, got {brief(value)}')
+    if abs(value) > _MAX_MAGNITUDE:
+        raise _fail(f'{path}{key}', f'must be at most {_MAX_MAGNITUDE} in magnitude, got '
+                    f'{brief(value)}')
     if integer and value != int(value):
-        raise _fail(f'{path}{key}', f'must be an integer, got {value!r}')
+        raise _fail(f'{path}{key}', f'must be an integer, got {brief(value)}')
     if positive and not value > 0:
-        raise _fail(f'{path}{key}', f'must be > 0, got {value!r}')
+        raise _fail(f'{path}{key}', f'must be > 0, got {brief(value)}')
     return int(value) if integer else float(value)
 
 
 def _bool(mapping: Mapping[str, Any], key: str, path: str, default: bool) -> bool:
     value = mapping.get(key, default)
     if not isinstance(value, bool):
-        raise _fail(f'{path}{key}', f'must be true or false, got {value!r}')
+        raise _fail(f'{path}{key}', f'must be true or false, got {brief(value)}')
     return value
 
 
 def _direction(mapping: Mapping[str, Any], path: str) -> int:
     value = mapping.get('direction', 1)
     if value not in (1, -1) or isinstance(value, bool):
-        raise _fail(f'{path}direction', f'must be 1 or -1, got {value!r}')
+        raise _fail(f'{path}direction', f'must be 1 or -1, got {brief(value)}')
     return int(value)
 
 
@@ -189,20 +199,23 @@ def _mapping(value: Any, key: str) -> Mapping[str, Any]:
 
 def _unknown(mapping: Mapping[str, Any], allowed: Sequence[str] | frozenset[str],
              key: str) -> None:
-    extra = sorted(set(map(str, mapping)) - set(allowed))
+    extra = sorted((k for k in mapping if k not in allowed), key=str)
     if extra:
-        raise _fail(f'{key}{extra[0]}', f'unknown key; allowed: {", ".join(sorted(allowed))}')
+        first = extra[0] if isinstance(extra[0], str) and extra[0].isidentifier() and \
+            len(extra[0]) <= 40 else brief(extra[0], 40)
+        raise _fail(f'{key}{first}', f'unknown key; allowed: {", ".join(sorted(allowed))}')
 
 
 def _joint(item: Mapping[str, Any], path: str, joint_names: Sequence[str],
            seen: dict[str, str]) -> str:
     joint = item.get('joint')
     if not isinstance(joint, str) or not joint:
-        raise _fail(f'{path}joint', f'missing or not a name: {joint!r}')
+        raise _fail(f'{path}joint', f'missing or not a name: {brief(joint)}')
     if joint not in joint_names:
-        raise _fail(f'{path}joint', f'unknown joint {joint!r}; joints: {", ".join(joint_names)}')
+        raise _fail(f'{path}joint', f'unknown joint {brief(joint)}; joints: '
+                    f'{", ".join(joint_names)}')
     if joint in seen:
-        raise _fail(f'{path}joint', f'joint {joint!r} already driven by {seen[joint]}')
+        raise _fail(f'{path}joint', f'joint {brief(joint)} already driven by {seen[joint]}')
     seen[joint] = path.rstrip('.')
     return joint
 
@@ -281,11 +294,12 @@ def parse_hardware(mapping: Mapping[str, Any], joint_names: Sequence[str]) -> Ha
         raise _fail('protocol', "'mock' is simulated by mock_bridge_node, not the serial "
                     'bridge')
     if protocol not in PROTOCOLS:
-        raise _fail('protocol', f'unknown protocol {protocol!r}; expected one of '
+        raise _fail('protocol', f'unknown protocol {brief(protocol)}; expected one of '
                     f'{", ".join(PROTOCOLS)}')
     port = hw.get('port')
     if not isinstance(port, str) or not port.strip():
-        raise _fail('port', f'missing; give a device path or a pyserial URL (got {port!r})')
+        raise _fail('port', f'missing; give a device path or a pyserial URL (got '
+                    f'{brief(port)})')
     baud = _number(hw, 'baud', '', 115200, integer=True)
     if baud not in _BAUDS:
         raise _fail('baud', f'must be one of {", ".join(map(str, _BAUDS))}, got {baud}')
@@ -327,7 +341,7 @@ def parse_hardware(mapping: Mapping[str, Any], joint_names: Sequence[str]) -> Ha
             framing = block.get('protocol', 'compact')
             if framing not in ('compact', 'pololu'):
                 raise _fail('maestro.protocol',
-                            f"must be 'compact' or 'pololu', got {framing!r}")
+                            f"must be 'compact' or 'pololu', got {brief(framing)}")
             maestro = MaestroSettings(device, framing, _bool(block, 'crc', 'maestro.', False),
                                       _bool(block, 'multiple_targets', 'maestro.', True))
         else:

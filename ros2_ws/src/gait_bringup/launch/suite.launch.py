@@ -4,13 +4,17 @@ Launch the gait suite for one robot on a full ROS 2 install (what ``gaitctl up``
     ros2 launch gait_bringup suite.launch.py robot:=sim_vi_snakeboard
     ros2 launch gait_bringup suite.launch.py robot:=lego_pivoting_snake mock:=true
     ros2 launch gait_bringup suite.launch.py robot:=vi_snakeboard port:=/dev/ttyACM1
+    ros2 launch gait_bringup suite.launch.py robot:=/path/to/my_robot.yaml mock:=true
 
 Starts ``gait_planner``, ``gait_executor`` and the bridge: ``mock_bridge_node`` (the digital
 twin) when the robot's hardware protocol is ``mock`` or ``mock:=true``, else the serial bridge
-``servo_bridge_node`` (``port`` overrides the robot file's port).
+``servo_bridge_node`` (``port`` overrides the robot file's port). ``robot`` is an id or a robot
+file's path; the nodes get a path as its absolute path, so they load that very file.
 """
 
-from gait_planner.robot_config import load_robot
+from pathlib import Path
+
+from gait_planner.robot_config import is_robot_path, load_robot
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
@@ -24,18 +28,19 @@ def _nodes(context, *args, **kwargs):
     rate = float(LaunchConfiguration('rate_hz').perform(context))
     lag = float(LaunchConfiguration('lag').perform(context))
     config = load_robot(robot)
+    ref = str(Path(robot).resolve()) if is_robot_path(robot) else config.robot
     nodes = [
         Node(package='gait_planner', executable='planner_node', name='gait_planner',
-             output='screen', parameters=[{'robot': config.robot}]),
+             output='screen', parameters=[{'robot': ref}]),
         Node(package='gait_executor', executable='executor_node', name='gait_executor',
-             output='screen', parameters=[{'robot': config.robot, 'rate_hz': rate}]),
+             output='screen', parameters=[{'robot': ref, 'rate_hz': rate}]),
     ]
     if mock or config.is_mock:
         nodes.append(Node(package='servo_bridge', executable='mock_bridge_node',
                           name='mock_bridge', output='screen',
-                          parameters=[{'robot': config.robot, 'lag': lag}]))
+                          parameters=[{'robot': ref, 'lag': lag}]))
     else:
-        params = {'robot': config.robot}
+        params = {'robot': ref}
         if port:
             params['port'] = port
         nodes.append(Node(package='servo_bridge', executable='servo_bridge_node',
@@ -46,7 +51,7 @@ def _nodes(context, *args, **kwargs):
 def generate_launch_description():
     """Return the launch description (arguments robot, mock, port, rate_hz, lag)."""
     return LaunchDescription([
-        DeclareLaunchArgument('robot', description='robot configuration id'),
+        DeclareLaunchArgument('robot', description='robot configuration id or file path'),
         DeclareLaunchArgument('mock', default_value='false',
                               description='use the mock bridge for a real robot'),
         DeclareLaunchArgument('port', default_value='',

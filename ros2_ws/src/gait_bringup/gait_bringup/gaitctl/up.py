@@ -5,6 +5,12 @@ Starts the planner, the executor and the bridge (the mock bridge for a simulated
 ``--mock``, else the serial bridge ``servo_bridge_node``, with ``--port`` passed through), all
 with that robot's configuration. Ctrl-C or SIGTERM stops every process cleanly (SIGINT, then
 SIGTERM, then SIGKILL after timeouts); the children also get SIGTERM if gaitctl itself dies.
+
+ROBOT is a robot id or a robot file's path; a path reaches the nodes as its absolute path, so
+they load that very file. Before starting anything, the whole file is validated (for the
+serial bridge its hardware section too), and the ROS graph of the domain is checked: another
+suite on the same ``ROS_DOMAIN_ID`` (its nodes, or any ``/odom`` publisher) is refused, since
+two suites would drive the same topics.
 """
 
 from __future__ import annotations
@@ -12,18 +18,30 @@ from __future__ import annotations
 import argparse
 import contextlib
 import ctypes
+import os
+from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
 import time
 from typing import Any
 
-from gait_bringup.gaitctl._ros import find_executable, GaitctlError
-from gait_planner.robot_config import load_robot, RobotConfigError
+from gait_bringup.gaitctl._ros import find_executable, GaitctlError, ros_node
+from gait_planner.robot_config import is_robot_path, load_robot, RobotConfigError
+from servo_bridge.hardware_config import HardwareConfigError, parse_hardware
 
-__all__ = ['recorder_command', 'register', 'suite_commands', 'up']
+__all__ = ['DISCOVERY_WAIT', 'SUITE_NODES', 'SUITE_TOPICS', 'recorder_command', 'register',
+           'running_suite', 'suite_commands', 'up']
 
 _PR_SET_PDEATHSIG = 1
+
+#: Node names of a running suite (as gaitctl up and suite.launch.py name them).
+SUITE_NODES: tuple[str, ...] = ('gait_planner', 'gait_executor', 'mock_bridge', 'servo_bridge')
+#: Topics that only one suite on a domain may publish.
+SUITE_TOPICS: tuple[str, ...] = ('/odom',)
+#: Seconds gaitctl up waits for DDS discovery of another suite (it stops at the first found).
+DISCOVERY_WAIT = 2.0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,7 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         'up', help='start planner, executor and bridge for a robot (Ctrl-C stops them)',
         description='Start the suite for ROBOT: gait_planner, gait_executor and the mock '
                     'bridge (simulated robots or --mock) or the serial bridge.')
-    parser.add_argument('robot', help='robot configuration id')
+    parser.add_argument('robot', help='robot configuration id or robot file path')
     parser.add_argument('--mock', action='store_true',
                         help='use the mock bridge (digital twin) even for a real robot')
     parser.add_argument('--port', default='', help='serial port override for the real bridge')
@@ -48,36 +66,86 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
                    rate: float = 100.0, record: str = '') -> list[tuple[str, list[str]]]:
     """
-    Return (name, argv) of the suite's processes for a robot.
+    Return (name, argv) of the suite's processes for a robot (an id or a file path).
 
-    :raises GaitctlError: On an unknown robot or a missing executable.
+    The robot file is validated here, with the hardware section when the serial bridge will
+    read it, so that no process starts for a file a node would refuse.
+
+    :raises GaitctlError: On an unknown robot, an invalid file or a missing executable.
     """
     try:
         config = load_robot(robot)
     except RobotConfigError as exc:
         raise GaitctlError(str(exc)) from exc
     use_mock = mock or config.is_mock
+    if not use_mock:
+        try:
+            hardware = parse_hardware(config.hardware, config.joint_names)
+            if port:
+                hardware.with_port(port)
+        except HardwareConfigError as exc:
+            raise GaitctlError(f'{config.path}: {exc}') from exc
+    # The nodes load the same file: a path is passed as its absolute path (quoted for the
+    # parameter's YAML parsing), an id as the id.
+    ref = _parameter_text(str(Path(robot).resolve())) if is_robot_path(robot) else config.robot
     planner = find_executable('gait_planner', 'planner_node')
     executor = find_executable('gait_executor', 'executor_node')
     commands = [
-        ('planner', [str(planner), '--ros-args', '-p', f'robot:={config.robot}']),
-        ('executor', [str(executor), '--ros-args', '-p', f'robot:={config.robot}',
+        ('planner', [str(planner), '--ros-args', '-p', f'robot:={ref}']),
+        ('executor', [str(executor), '--ros-args', '-p', f'robot:={ref}',
                       '-p', f'rate_hz:={float(rate)!r}']),
     ]
     if use_mock:
         bridge = find_executable('servo_bridge', 'mock_bridge_node')
         commands.append(('mock_bridge', [str(bridge), '--ros-args', '-p',
-                                         f'robot:={config.robot}', '-p',
+                                         f'robot:={ref}', '-p',
                                          f'lag:={float(lag)!r}']))
     else:
         bridge = find_executable('servo_bridge', 'servo_bridge_node')
-        argv = [str(bridge), '--ros-args', '-p', f'robot:={config.robot}']
+        argv = [str(bridge), '--ros-args', '-p', f'robot:={ref}']
         if port:
             argv += ['-p', f'port:={port}']
         commands.append(('servo_bridge', argv))
     if record:
         commands.append(('recorder', recorder_command(record, config.path)))
     return commands
+
+
+def _parameter_text(text: str) -> str:
+    """Return a string as a ``-p name:=value`` value that ROS parses back as that string."""
+    if re.fullmatch(r'[A-Za-z0-9_./+-]+', text) and not re.fullmatch(r'[-+.0-9]+', text):
+        return text
+    return "'" + text.replace("'", "''") + "'"
+
+
+def running_suite(wait: float = DISCOVERY_WAIT) -> list[str]:
+    """
+    Return what of a gait suite already runs on this ROS domain (empty: nothing).
+
+    Waits up to ``wait`` seconds for discovery and returns at the first finding: the nodes
+    named as in :data:`SUITE_NODES` and the publishers of :data:`SUITE_TOPICS`.
+    """
+    with ros_node('gaitctl_up_check') as node:
+        deadline = time.monotonic() + wait
+        while True:
+            found = _suite_entities(node)
+            if found:
+                time.sleep(0.3)  # let the rest of that suite be discovered too, for the message
+                return sorted(set(found) | set(_suite_entities(node)))
+            if time.monotonic() >= deadline:
+                return []
+            time.sleep(0.1)
+
+
+def _suite_entities(node: Any) -> list[str]:
+    found = [f'{ns.rstrip("/")}/{name}' for name, ns in node.get_node_names_and_namespaces()
+             if name in SUITE_NODES]
+    for topic in SUITE_TOPICS:
+        for info in node.get_publishers_info_by_topic(topic):
+            who = f'{info.node_namespace.rstrip("/")}/{info.node_name}'
+            if who not in found:
+                found.append(f'{who} (publishing {topic})')
+    return found
 
 
 def recorder_command(output: str, robot_config: Any = None) -> list[str]:
@@ -114,6 +182,15 @@ def up(args: argparse.Namespace) -> int:
                                   rate=args.rate, record=args.record)
     except GaitctlError as exc:
         print(f'gaitctl up: {exc}', file=sys.stderr)
+        return 1
+    others = running_suite()
+    if others:
+        domain = os.environ.get('ROS_DOMAIN_ID', '') or '0'
+        shown = ', '.join(others[:6]) + (f' and {len(others) - 6} more' if len(others) > 6
+                                         else '')
+        print(f'gaitctl up: a gait suite is already running on ROS_DOMAIN_ID {domain} '
+              f'({shown}); stop it first, or start this one on another domain '
+              f'(ROS_DOMAIN_ID=<n> gaitctl up ...). Not started.', file=sys.stderr)
         return 1
     stopping = False
 

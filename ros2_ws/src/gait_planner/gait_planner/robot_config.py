@@ -51,8 +51,8 @@ __all__ = [
     'KNOWN_SYSTEMS',
     'MAX_DEPTH',
     'MAX_FILE_BYTES',
-    'MAX_NODES',
     'MAX_MAGNITUDE',
+    'MAX_NODES',
     'PARAMETER_RANGE',
     'JointConfig',
     'JointLimits',
@@ -417,8 +417,9 @@ def _parse_yaml(text: str, path: Path) -> Any:
                                f'{_clip(problem, 120)}.') from None
     except yaml.reader.ReaderError as exc:
         line = text.count('\n', 0, max(0, exc.position)) + 1
-        char = exc.character if isinstance(exc.character, int) else ord(exc.character[:1] or
-                                                                           '\0')
+        char = exc.character
+        if not isinstance(char, int):
+            char = ord(char[:1]) if char else 0
         raise RobotConfigError(f'{_where(path)}: line {line}: not valid YAML: unacceptable '
                                f'character #x{char:04x}.') from None
     except (yaml.YAMLError, ValueError, OverflowError, TypeError, RecursionError,

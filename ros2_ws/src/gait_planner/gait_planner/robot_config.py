@@ -406,9 +406,12 @@ class _StrictLoader(yaml.SafeLoader):
 
 
 def _parse_yaml(text: str, path: Path) -> Any:
-    loader = _StrictLoader(text)
     try:
-        return loader.get_single_data()
+        loader = _StrictLoader(text)  # the reader already checks the characters
+        try:
+            return loader.get_single_data()
+        finally:
+            loader.dispose()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or type(exc).__name__
@@ -428,8 +431,6 @@ def _parse_yaml(text: str, path: Path) -> Any:
         reason = str(exc).split(':', 1)[0] or type(exc).__name__
         raise RobotConfigError(f'{_where(path)}: not valid YAML: a value cannot be read: '
                                f'{_clip(reason, 100)}.') from None
-    finally:
-        loader.dispose()
 
 
 # --- schema validation -----------------------------------------------------------------------

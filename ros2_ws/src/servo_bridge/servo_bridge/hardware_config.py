@@ -293,7 +293,7 @@ def parse_hardware(mapping: Mapping[str, Any], joint_names: Sequence[str]) -> Ha
     if protocol == 'mock':
         raise _fail('protocol', "'mock' is simulated by mock_bridge_node, not the serial "
                     'bridge')
-    if protocol not in PROTOCOLS:
+    if not isinstance(protocol, str) or protocol not in PROTOCOLS:
         raise _fail('protocol', f'unknown protocol {brief(protocol)}; expected one of '
                     f'{", ".join(PROTOCOLS)}')
     port = hw.get('port')

@@ -112,10 +112,24 @@ def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
 
 
 def _parameter_text(text: str) -> str:
-    """Return a string as a ``-p name:=value`` value that ROS parses back as that string."""
-    if re.fullmatch(r'[A-Za-z0-9_./+-]+', text) and not re.fullmatch(r'[-+.0-9]+', text):
+    """
+    Return a string as a ``-p name:=value`` value that ROS parses back as that string.
+
+    ROS parses the value as YAML: a plain path (a ``/`` and no special character) cannot be
+    read as anything but a string; anything else becomes a double-quoted YAML scalar with
+    every character outside printable ASCII escaped.
+    """
+    if '/' in text and re.fullmatch(r'[A-Za-z0-9_./+-]+', text):
         return text
-    return "'" + text.replace("'", "''") + "'"
+
+    def escape(char: str) -> str:
+        code = ord(char)
+        if 0x20 <= code < 0x7f and char not in '"\\':
+            return char
+        return f'\\x{code:02x}' if code < 0x100 else f'\\u{code:04x}' if code < 0x10000 \
+            else f'\\U{code:08x}'
+
+    return '"' + ''.join(map(escape, text)) + '"'
 
 
 def running_suite(wait: float = DISCOVERY_WAIT) -> list[str]:

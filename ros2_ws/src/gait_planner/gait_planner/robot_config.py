@@ -76,8 +76,8 @@ CONFIG_DIR_ENV = 'GAIT_ROBOT_CONFIG_PATH'
 KNOWN_PROTOCOLS: tuple[str, ...] = ('maestro', 'ssc32', 'roboclaw', 'mock')
 
 #: The mechanics-core catalog's system ids (one source of truth: ``catalog.SYSTEM_IDS``; the
-#: catalog registry imports no sympy). The planner checks the base variables against the
-#: core's description when it loads the model.
+#: catalog registry imports no sympy). :func:`parse_robot` checks a file against the system's
+#: description (base variables, parameters, parameter sets).
 KNOWN_SYSTEMS: tuple[str, ...] = SYSTEM_IDS
 
 #: Largest robot file read, in bytes (the shipped files have 1-2 KiB).

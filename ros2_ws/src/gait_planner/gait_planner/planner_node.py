@@ -39,6 +39,11 @@ T = TypeVar('T')
 #: QoS of ~/joint_trajectory and ~/predicted_path: a late-joining executor still gets the plan.
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: QoS of ~/list_gaits and ~/plan_gait. The callbacks run one at a time, and the default
+#: services QoS keeps only the last 10 waiting requests: a burst of more clients lost the oldest
+#: requests silently (never answered). 100 waiting requests fit.
+SERVICE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
 
 
 class PlannerNode(Node):
@@ -59,9 +64,9 @@ class PlannerNode(Node):
         self.create_subscription(JointState, '/joint_states', self.joint_state_callback, 10,
                                  callback_group=self._reentrant_group)
         self.create_service(ListGaits, '~/list_gaits', self.list_gaits_callback,
-                            callback_group=self._service_group)
+                            qos_profile=SERVICE_QOS, callback_group=self._service_group)
         self.create_service(PlanGait, '~/plan_gait', self.plan_gait_callback,
-                            callback_group=self._service_group)
+                            qos_profile=SERVICE_QOS, callback_group=self._service_group)
         self._action = None
         try:
             from gait_planner.planner_node_action import ExecuteGaitServer

@@ -72,22 +72,37 @@ def ros_node(name: str) -> Iterator[Any]:
 
 
 def call_service(node: Any, srv_type: Any, name: str, request: Any,
-                 timeout: float = 10.0) -> Any:
+                 timeout: float = 10.0, retries: int = 0) -> Any:
     """
     Call a service and return the response.
 
+    Waits up to ``timeout`` for the service to appear, then up to ``timeout`` for an answer.
+    With ``retries`` (only for idempotent services), the request is sent again when no answer
+    came within an equal share of that wait; an answer to any of the copies counts.
+
     :raises GaitctlError: When the service does not appear or answer within ``timeout``.
     """
+    from rclpy.task import Future
+
     client = node.create_client(srv_type, name)
     try:
         if not client.wait_for_service(timeout_sec=timeout):
             raise GaitctlError(f'service {name} not available after {timeout:g} s '
                                '(is the suite running? try: gaitctl up ROBOT --mock).')
-        future = client.call_async(request)
-        spin_until(node, future, timeout)
-        if not future.done():
-            raise GaitctlError(f'service {name} did not answer within {timeout:g} s.')
-        return future.result()
+        answered = Future()
+
+        def settle(future: Any) -> None:
+            if not answered.done():
+                answered.set_result(future.result())
+
+        attempts = 1 + max(0, retries)
+        for _ in range(attempts):
+            client.call_async(request).add_done_callback(settle)
+            spin_until(node, answered, timeout / attempts)
+            if answered.done():
+                return answered.result()
+        sent = f' (request sent {attempts} times)' if attempts > 1 else ''
+        raise GaitctlError(f'service {name} did not answer within {timeout:g} s{sent}.')
     finally:
         node.destroy_client(client)
 
@@ -130,13 +145,17 @@ def ask_planner(verb: str, srv_type: Any, service: str, request: Any, timeout: f
     """
     Call a planner service for ``gaitctl VERB``; return ``(response, exit code or None)``.
 
+    The planner's services are idempotent, so a request left unanswered for half the
+    ``timeout`` is sent once more (a full request queue or the middleware can lose a request
+    or its answer).
+
     An exit code means the answer is already printed (``--json``: the whole response) or the
     call or the request failed (the reason on stderr); None means the verb prints the
     successful response itself.
     """
     try:
         with ros_node(f'gaitctl_{verb}') as node:
-            response = call_service(node, srv_type, service, request, timeout)
+            response = call_service(node, srv_type, service, request, timeout, retries=1)
     except GaitctlError as exc:
         print(f'gaitctl {verb}: {exc}', file=sys.stderr)
         return None, 1

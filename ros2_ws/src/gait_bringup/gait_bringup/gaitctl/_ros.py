@@ -89,18 +89,21 @@ def call_service(node: Any, srv_type: Any, name: str, request: Any,
         if not client.wait_for_service(timeout_sec=timeout):
             raise GaitctlError(f'service {name} not available after {timeout:g} s '
                                '(is the suite running? try: gaitctl up ROBOT --mock).')
-        answered = Future()
+        answered = Future()  # done as soon as any copy is answered (ends the spin early)
 
-        def settle(future: Any) -> None:
+        def settle(_: Any) -> None:
             if not answered.done():
-                answered.set_result(future.result())
+                answered.set_result(True)
 
         attempts = 1 + max(0, retries)
+        futures: list[Any] = []
         for _ in range(attempts):
-            client.call_async(request).add_done_callback(settle)
+            futures.append(client.call_async(request))
+            futures[-1].add_done_callback(settle)
             spin_until(node, answered, timeout / attempts)
-            if answered.done():
-                return answered.result()
+            done = [f for f in futures if f.done()]
+            if done:
+                return done[0].result()
         sent = f' (request sent {attempts} times)' if attempts > 1 else ''
         raise GaitctlError(f'service {name} did not answer within {timeout:g} s{sent}.')
     finally:

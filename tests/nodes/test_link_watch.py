@@ -7,6 +7,8 @@ planner node forgets the joints it knew. The running-goal abort is covered end t
 tests/bridge/test_link_loss.py.
 """
 
+import uuid
+
 import pytest
 
 pytestmark = pytest.mark.ros
@@ -33,9 +35,14 @@ class _Handle:
     """The parts of a ServerGoalHandle the server uses before planning."""
 
     def __init__(self):
+        from gait_interfaces.action import ExecuteGait
+        from unique_identifier_msgs.msg import UUID
+
         self.aborted = False
         self.is_cancel_requested = False
-        self.request = None
+        self.is_active = True
+        self.request = ExecuteGait.Goal(gait='KD_phi1')  # for the running robot
+        self.goal_id = UUID(uuid=list(uuid.uuid4().bytes))
 
     def abort(self):
         self.aborted = True
@@ -60,9 +67,11 @@ def test_link_problem_names_the_port_and_clips_long_text():
 def test_a_goal_is_refused_while_the_link_is_lost_and_the_joints_are_forgotten(
         rclpy_context):
     from gait_planner.planner_node import PlannerNode
+    from rclpy.parameter import Parameter
     from sensor_msgs.msg import JointState
 
-    node = PlannerNode(context=rclpy_context)
+    node = PlannerNode(context=rclpy_context,
+                       parameter_overrides=[Parameter('robot', value='sim_vi_snakeboard')])
     try:
         server = node._action
         node.joint_state_callback(JointState(name=['joint1', 'joint2'], position=[0.1, 0.2]))

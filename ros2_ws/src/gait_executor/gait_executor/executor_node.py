@@ -22,7 +22,7 @@ from gait_executor.loop import FixedRateLoop
 from gait_executor.sampler import JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler
 from gait_interfaces.msg import ExecutorState
 from gait_planner.robot_config import load_robot
-from gait_planner.ros import spin_node
+from gait_planner.ros import SERVICE_QOS, spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -83,9 +83,12 @@ class ExecutorNode(Node):
                                  self.trajectory_callback, TRAJECTORY_QOS, callback_group=group)
         self.create_subscription(JointState, str(self.get_parameter('joint_state_topic').value),
                                  self.joint_state_callback, 10, callback_group=group)
-        self.create_service(Trigger, '~/stop', self.stop_callback, callback_group=group)
-        self.create_service(Trigger, '~/pause', self.pause_callback, callback_group=group)
-        self.create_service(Trigger, '~/resume', self.resume_callback, callback_group=group)
+        self.create_service(Trigger, '~/stop', self.stop_callback,
+                            qos_profile=SERVICE_QOS, callback_group=group)
+        self.create_service(Trigger, '~/pause', self.pause_callback,
+                            qos_profile=SERVICE_QOS, callback_group=group)
+        self.create_service(Trigger, '~/resume', self.resume_callback,
+                            qos_profile=SERVICE_QOS, callback_group=group)
         self._offset = self._ros_now() - time.monotonic()
         self._thread = threading.Thread(target=self.loop.run, name='executor-loop', daemon=True)
         self._thread.start()

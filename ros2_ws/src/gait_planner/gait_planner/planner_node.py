@@ -26,7 +26,7 @@ from gait_interfaces.srv import ListGaits, PlanGait
 from gait_planner import planning
 from gait_planner.planner_node_msgs import (
     gait_info_msg, path_msg, prediction_msg, request_from_msg, survive, trajectory_msg)
-from gait_planner.ros import spin_node
+from gait_planner.ros import SERVICE_QOS, spin_node
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rcl_interfaces.msg import FloatingPointRange
@@ -44,11 +44,6 @@ T = TypeVar('T')
 #: QoS of ~/joint_trajectory and ~/predicted_path: a late-joining executor still gets the plan.
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: QoS of ~/list_gaits and ~/plan_gait. The callbacks run one at a time, and the default
-#: services QoS keeps only the last 10 waiting requests: a burst of more clients lost the oldest
-#: requests silently (never answered). 100 waiting requests fit.
-SERVICE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
 
 
 class PlannerNode(Node):

@@ -50,7 +50,9 @@ from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_planner.lie import group_by_name
 from gait_planner.planner_node_link import LinkWatch
-from gait_planner.planner_node_msgs import request_from_msg, survive, trajectory_msg, twist_values
+from gait_planner.planner_node_msgs import (request_from_msg, survive, trajectory_msg,
+                                           twist_values)
+from gait_planner.ros import SERVICE_QOS
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -254,6 +256,8 @@ class ExecuteGaitServer:
             node, ExecuteGait, '~/execute_gait', execute_callback=self.execute_callback,
             goal_callback=self.goal_callback, cancel_callback=lambda _: CancelResponse.ACCEPT,
             handle_accepted_callback=self.handle_accepted_callback,
+            goal_service_qos_profile=SERVICE_QOS, result_service_qos_profile=SERVICE_QOS,
+            cancel_service_qos_profile=SERVICE_QOS,
             callback_group=MutuallyExclusiveCallbackGroup())
         node.create_timer(HEARTBEAT_PERIOD / 2, self._heartbeat, callback_group=callback_group)
 

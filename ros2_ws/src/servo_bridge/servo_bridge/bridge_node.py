@@ -33,7 +33,7 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from gait_planner.planner_node_link import LINK_STATUS_NAME
 from gait_planner.robot_config import load_robot
-from gait_planner.ros import spin_node
+from gait_planner.ros import SERVICE_QOS, spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -99,7 +99,8 @@ class BridgeNode(LifecycleNode):
         self._diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         diag_hz = float(self.get_parameter('diagnostics_hz').value)
         self._diag_timer = self.create_timer(1.0 / max(0.1, diag_hz), self.diagnostics_callback)
-        self._estop_srv = self.create_service(Trigger, '~/estop', self.estop_callback)
+        self._estop_srv = self.create_service(Trigger, '~/estop', self.estop_callback,
+                                              qos_profile=SERVICE_QOS)
 
     def _declare_parameters(self) -> None:
         self.declare_parameter('robot', '', ParameterDescriptor(

@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import threading
 import time
+import uuid
 
 import pytest
 
@@ -58,15 +59,27 @@ def test_odometry_of_another_fiber_or_not_finite_is_dropped_not_raised():
 
 
 class _Handle:
-    """The parts of a ServerGoalHandle the server uses."""
+    """The parts of a ServerGoalHandle the server uses; ``execute()`` runs ``on_execute``."""
 
-    def __init__(self, request):
+    def __init__(self, request, on_execute=None):
+        from unique_identifier_msgs.msg import UUID
+
         self.request = request
         self.aborted = False
         self.is_cancel_requested = False
+        self.is_active = True
+        self.goal_id = UUID(uuid=list(uuid.uuid4().bytes))
+        self.on_execute = on_execute
 
     def abort(self):
         self.aborted = True
+        self.is_active = False
+
+    def publish_feedback(self, feedback):
+        pass
+
+    def execute(self):
+        self.on_execute(self)
 
 
 def test_a_goal_for_another_robot_is_refused_and_preempts_nothing(rclpy_context, wait_until):
@@ -89,12 +102,16 @@ def test_a_goal_for_another_robot_is_refused_and_preempts_nothing(rclpy_context,
 
     server._execute = body
 
-    def submit(name, **goal):
-        handle = _Handle(ExecuteGait.Goal(cycles=1, **goal))
-        thread = threading.Thread(
-            target=lambda: results.__setitem__(name, (handle, server.execute_callback(handle))))
-        thread.start()
-        return thread
+    def submit(name, **goal):  # accepted as the action server does, then executed
+        threads = []
+
+        def execute(handle):
+            threads.append(threading.Thread(target=lambda: results.__setitem__(
+                name, (handle, server.execute_callback(handle)))))
+            threads[0].start()
+
+        server.handle_accepted_callback(_Handle(ExecuteGait.Goal(cycles=1, **goal), execute))
+        return threads[0]
 
     try:
         running = submit('own', robot='sim_vi_snakeboard', gait='KD_phi1')
@@ -244,7 +261,6 @@ def test_the_suite_refuses_other_robots_goals_and_survives_bad_odometry(
     node = rclpy.create_node('robustness_probe', context=rclpy_context)
     joints = []
     node.create_subscription(JointState, '/joint_states', joints.append, 10)
-    odom_pub = node.create_publisher(Odometry, '/odom', 10)
     executor = SingleThreadedExecutor(context=rclpy_context)
     executor.add_node(node)
     try:
@@ -253,6 +269,8 @@ def test_the_suite_refuses_other_robots_goals_and_survives_bad_odometry(
             return bool(joints)
 
         wait_until(spun_joints, 60, what='/joint_states from the mock bridge')
+        # Only now a second /odom publisher (gaitctl up refuses a domain that has one).
+        odom_pub = node.create_publisher(Odometry, '/odom', 10)
         # The running robot's own goal runs, and measures its odometry.
         own = _gaitctl('execute', 'sim_vi_snakeboard', 'KD_phi1', '--period', '2.0')
         assert own.returncode == 0, own.stdout + own.stderr

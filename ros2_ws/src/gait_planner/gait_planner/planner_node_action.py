@@ -51,7 +51,7 @@ from gait_planner import planning
 from gait_planner.lie import group_by_name
 from gait_planner.planner_node_link import LinkWatch
 from gait_planner.planner_node_msgs import (request_from_msg, survive, trajectory_msg,
-                                           twist_values)
+                                            twist_values)
 from gait_planner.ros import SERVICE_QOS
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -304,12 +304,12 @@ class ExecuteGaitServer:
         """Accept every goal (a refused one ends at once with its reason, preempting nothing)."""
         return GoalResponse.ACCEPT
 
-    def _refusal(self, request: Any) -> str:
+    def _refusal(self, handle: Any) -> str:
         """Return why a goal cannot run on this planner's robot ('' when it can)."""
         if self._goal_request is None:
             return ''
         try:
-            self._goal_request(request)
+            self._goal_request(handle.request)
         except planning.PlanError as exc:
             return str(exc)
         except Exception as exc:  # the node keeps serving: report it
@@ -318,12 +318,12 @@ class ExecuteGaitServer:
 
     def handle_accepted_callback(self, handle: Any) -> None:
         """
-        Number an accepted goal (acceptance order), then execute it.
+        Give an accepted goal its serial number (acceptance order), then execute it.
 
         A goal for another robot gets no number: it ends with its reason and preempts nothing.
         """
         key = bytes(handle.goal_id.uuid)
-        refusal = self._refusal(handle.request)
+        refusal = self._refusal(handle)
         with self._newest_lock:
             if refusal:
                 self._refused[key] = refusal
@@ -393,7 +393,7 @@ class ExecuteGaitServer:
         with self._newest_lock:
             refused = self._refused.pop(key, None)
         if refused is None and key not in self._serials:  # not through handle_accepted
-            refused = self._refusal(handle.request) or None
+            refused = self._refusal(handle) or None
         if refused is not None:
             return self._fail(handle, refused)
         with self._newest_lock:

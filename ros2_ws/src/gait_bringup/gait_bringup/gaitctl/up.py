@@ -144,11 +144,23 @@ def running_suite(wait: float = DISCOVERY_WAIT) -> list[str]:
         while True:
             found = _suite_entities(node)
             if found:
-                time.sleep(0.3)  # let the rest of that suite be discovered too, for the message
-                return sorted(set(found) | set(_suite_entities(node)))
+                # Let the rest of that suite be discovered too, and its node names (a publisher
+                # is often discovered before the name of its node), for the message.
+                names_by = time.monotonic() + 1.5
+                time.sleep(0.3)
+                while any(_UNKNOWN in f for f in found) and time.monotonic() < names_by:
+                    time.sleep(0.1)
+                    found = _suite_entities(node)
+                found = sorted(set(found) | set(_suite_entities(node)))
+                return [f.replace(f'{_UNKNOWN_NS}/{_UNKNOWN}', 'a node not named yet')
+                        for f in found]
             if time.monotonic() >= deadline:
                 return []
             time.sleep(0.1)
+
+
+#: What rmw reports for a node whose name is not discovered yet.
+_UNKNOWN, _UNKNOWN_NS = '_NODE_NAME_UNKNOWN_', '_NODE_NAMESPACE_UNKNOWN_'
 
 
 def _suite_entities(node: Any) -> list[str]:

@@ -22,7 +22,7 @@ from gait_executor.loop import FixedRateLoop
 from gait_executor.sampler import JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler
 from gait_interfaces.msg import ExecutorState
 from gait_planner.robot_config import load_robot
-from gait_planner.ros import SERVICE_QOS, spin_node
+from gait_planner.ros import SERVICE_QOS, spin_node, survive
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -80,9 +80,11 @@ class ExecutorNode(Node):
         self.state_pub = self.create_publisher(ExecutorState, '~/state', 10)
         self.create_subscription(JointTrajectory,
                                  str(self.get_parameter('trajectory_topic').value),
-                                 self.trajectory_callback, TRAJECTORY_QOS, callback_group=group)
+                                 survive(self, 'trajectory', self.trajectory_callback),
+                                 TRAJECTORY_QOS, callback_group=group)
         self.create_subscription(JointState, str(self.get_parameter('joint_state_topic').value),
-                                 self.joint_state_callback, 10, callback_group=group)
+                                 survive(self, 'joint states', self.joint_state_callback), 10,
+                                 callback_group=group)
         self.create_service(Trigger, '~/stop', self.stop_callback,
                             qos_profile=SERVICE_QOS, callback_group=group)
         self.create_service(Trigger, '~/pause', self.pause_callback,

@@ -50,9 +50,8 @@ from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_planner.lie import group_by_name
 from gait_planner.planner_node_link import LinkWatch
-from gait_planner.planner_node_msgs import (request_from_msg, survive, trajectory_msg,
-                                            twist_values)
-from gait_planner.ros import SERVICE_QOS
+from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg, twist_values
+from gait_planner.ros import SERVICE_QOS, survive
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse

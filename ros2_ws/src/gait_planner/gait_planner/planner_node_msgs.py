@@ -1,12 +1,7 @@
-"""
-Conversions between the planner's pure records and ROS messages (used by the planner node).
-
-Also :func:`survive`, the guard of the node's message callbacks.
-"""
+"""Conversions between the planner's pure records and ROS messages (used by the planner node)."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 import math
 from typing import Any
 
@@ -19,25 +14,8 @@ import numpy as np
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 __all__ = ['duration_msg', 'gait_info_msg', 'path_msg', 'pose_to_xy_yaw', 'prediction_msg',
-           'request_from_msg', 'survive', 'trajectory_msg', 'twist_values']
+           'request_from_msg', 'trajectory_msg', 'twist_values']
 
-
-def survive(node: Any, what: str, callback: Callable[..., Any]) -> Callable[..., None]:
-    """
-    Return ``callback`` guarded: an exception is logged (at most every 5 s), never raised.
-
-    An exception raised out of a callback ends the executor's spin and with it the node, so
-    no message a peer sends may raise one (``what`` names the callback in the log).
-    """
-    def guarded(*args: Any) -> None:
-        try:
-            callback(*args)
-        except Exception as exc:  # the node keeps running; the message is dropped
-            node.get_logger().error(
-                f'{what}: {planning.elide(repr(exc), 400, quote=False)}',
-                throttle_duration_sec=5.0)
-
-    return guarded
 
 
 def duration_msg(seconds: float) -> Duration:

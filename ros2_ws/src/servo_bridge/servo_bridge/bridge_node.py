@@ -26,6 +26,7 @@ brake. No protocol bytes live here (see :mod:`servo_bridge.drivers`,
 from __future__ import annotations
 
 from dataclasses import dataclass
+import math
 import sys
 import time
 from typing import Any
@@ -33,7 +34,8 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from gait_planner.planner_node_link import LINK_STATUS_NAME
 from gait_planner.robot_config import load_robot
-from gait_planner.ros import SERVICE_QOS, spin_node
+from gait_planner.planning_records import elide
+from gait_planner.ros import SERVICE_QOS, spin_node, survive
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -98,7 +100,8 @@ class BridgeNode(LifecycleNode):
         self._states_timer: Any = None
         self._diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         diag_hz = float(self.get_parameter('diagnostics_hz').value)
-        self._diag_timer = self.create_timer(1.0 / max(0.1, diag_hz), self.diagnostics_callback)
+        self._diag_timer = self.create_timer(
+            1.0 / max(0.1, diag_hz), survive(self, 'diagnostics tick', self.diagnostics_callback))
         self._estop_srv = self.create_service(Trigger, '~/estop', self.estop_callback,
                                               qos_profile=SERVICE_QOS)
 
@@ -149,11 +152,13 @@ class BridgeNode(LifecycleNode):
         self._index = {name: i for i, name in enumerate(setup.joint_names)}
         qos = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          reliability=ReliabilityPolicy.BEST_EFFORT)
-        self._sub = self.create_subscription(JointState, '/joint_commands',
-                                             self.command_callback, qos)
+        self._sub = self.create_subscription(
+            JointState, '/joint_commands', survive(self, '/joint_commands', self.command_callback),
+            qos)
         self._states_pub = self.create_lifecycle_publisher(JointState, '/joint_states', 10)
         hz = float(self.get_parameter('publish_hz').value) or hw.readback_hz
-        self._states_timer = self.create_timer(1.0 / hz, self.states_callback)
+        self._states_timer = self.create_timer(
+            1.0 / hz, survive(self, '/joint_states tick', self.states_callback))
         self.get_logger().info(f'configured {setup.robot}: {status.controller} on {hw.port} '
                                f'at {hw.baud} baud' + ('' if hw.calibrated else
                                                        ' (UNCALIBRATED placeholders)'))
@@ -218,12 +223,14 @@ class BridgeNode(LifecycleNode):
             positions[i] = float(msg.position[k])
             if k < len(msg.velocity):
                 velocities[i] = float(msg.velocity[k])
-        if any(p is None for p in positions) or any(p != p for p in positions):
+        if any(p is None or not math.isfinite(p) for p in positions) or \
+                not all(math.isfinite(v) for v in velocities):
             self._rejected += 1
-            missing = [self.setup.joint_names[i] for i, p in enumerate(positions) if p is None]
+            bad = [self.setup.joint_names[i] for i, p in enumerate(positions)
+                   if p is None or not math.isfinite(p) or not math.isfinite(velocities[i])]
             self.get_logger().warning(
-                f'/joint_commands rejected: missing or NaN joints {missing} '
-                f'(got {list(msg.name)})',
+                f'/joint_commands rejected: missing or not finite joints {bad} '
+                f'(got {elide(list(msg.name))})',
                 throttle_duration_sec=2.0)
             return
         self._commands += 1

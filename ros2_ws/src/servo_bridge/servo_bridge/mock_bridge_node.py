@@ -17,7 +17,8 @@ import threading
 from typing import Any
 
 from gait_planner.robot_config import load_robot
-from gait_planner.ros import spin_node
+from gait_planner.planning_records import elide
+from gait_planner.ros import spin_node, survive
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
@@ -102,11 +103,11 @@ class MockBridgeNode(Node):
         self._warned = False
         self.joint_pub = self.create_publisher(JointState, '/joint_states', _DEPTH)
         self.odom_pub = self.create_publisher(Odometry, '/odom', _DEPTH)
-        self.create_subscription(JointState, '/joint_commands', self.command_callback,
-                                 _DEPTH)
+        self.create_subscription(JointState, '/joint_commands',
+                                 survive(self, '/joint_commands', self.command_callback), _DEPTH)
         period = 1.0 / float(self.get_parameter('idle_rate_hz').value)
         self._idle_period = period
-        self.create_timer(period, self.idle_callback)
+        self.create_timer(period, survive(self, 'idle tick', self.idle_callback))
         self.twin.advance(self._now())
         self._publish(self.twin.state())
         self.get_logger().info(
@@ -124,16 +125,26 @@ class MockBridgeNode(Node):
         except ValueError:
             if not self._warned:
                 self.get_logger().warning(
-                    f'ignoring /joint_commands naming {names}; expected '
+                    f'ignoring /joint_commands naming {elide(names)}; expected '
                     f'{list(self.twin.joints.names)}')
                 self._warned = True
+            return
+        if len(msg.position) != len(names) or len(msg.velocity) not in (0, len(names)):
+            self.get_logger().warning(
+                f'ignoring /joint_commands with {len(names)} names, {len(msg.position)} '
+                f'positions and {len(msg.velocity)} velocities (positions must match the '
+                'names; velocities too, or be empty)', throttle_duration_sec=1.0)
             return
         stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         if stamp <= 0.0:
             stamp = self._now()
-        positions = [msg.position[i] for i in index]
-        velocities = [msg.velocity[i] for i in index] if len(msg.velocity) == len(names) \
-            else None
+        positions = [float(msg.position[i]) for i in index]
+        velocities = [float(msg.velocity[i]) for i in index] if msg.velocity else None
+        if not all(math.isfinite(v) for v in positions + (velocities or [])):
+            self.get_logger().warning(
+                f'ignoring /joint_commands with a value that is not finite: {positions}, '
+                f'velocities {velocities}', throttle_duration_sec=1.0)
+            return
         with self._lock:
             try:
                 state = self.twin.command(stamp, positions, velocities)

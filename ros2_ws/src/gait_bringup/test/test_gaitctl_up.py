@@ -50,3 +50,27 @@ def test_progress_bar(progress, filled, text):
     inner = bar[1:bar.index(']')]
     assert len(inner) == 30 and inner.count('#') == filled and set(inner) <= {'#', '.'}
     assert bar.endswith(text)
+
+
+@pytest.mark.parametrize('option, value, shown', [
+    ('--rate', '5000', '--rate 5000 is outside 10..1000 Hz'),
+    ('--rate', 'nan', '--rate nan is outside 10..1000 Hz'),
+    ('--lag', '-1', '--lag -1 is outside 0..10 s'),
+])
+def test_rate_and_lag_outside_the_nodes_ranges_are_refused_before_starting(
+        option, value, shown, monkeypatch, capsys):
+    import argparse
+    import subprocess
+
+    from gait_bringup.gaitctl import up
+
+    def no_process(*args, **kwargs):
+        raise AssertionError('a process was started')
+
+    monkeypatch.setattr(subprocess, 'Popen', no_process)
+    monkeypatch.setattr(up, 'running_suite', lambda: [])
+    parser = argparse.ArgumentParser()
+    up.register(parser.add_subparsers())
+    args = parser.parse_args(['up', 'sim_trikke', '--mock', option, value])
+    assert up.up(args) == 1
+    assert capsys.readouterr().err.strip() == f'gaitctl up: {shown}'

@@ -38,6 +38,9 @@ TRAJECTORY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 MODE_NAMES = {ExecutorState.MODE_IDLE: 'idle', ExecutorState.MODE_RUNNING: 'running',
               ExecutorState.MODE_PAUSED: 'paused', ExecutorState.MODE_HOLDING: 'holding'}
 
+#: Allowed ``rate_hz`` (Hz); ``gaitctl up --rate`` checks it before starting the node.
+RATE_RANGE = (10.0, 1000.0)
+
 
 def _seconds(stamp: Any) -> float:
     return float(stamp.sec) + float(stamp.nanosec) * 1e-9
@@ -100,7 +103,8 @@ class ExecutorNode(Node):
     def _declare_parameters(self) -> None:
         self.declare_parameter('rate_hz', 100.0, ParameterDescriptor(
             description='Command rate of /joint_commands (Hz).', read_only=True,
-            floating_point_range=[FloatingPointRange(from_value=10.0, to_value=1000.0)]))
+            floating_point_range=[FloatingPointRange(from_value=RATE_RANGE[0],
+                                                     to_value=RATE_RANGE[1])]))
         self.declare_parameter('state_rate_hz', 20.0, ParameterDescriptor(
             description='Rate of ~/state (Hz), at most rate_hz.', read_only=True,
             floating_point_range=[FloatingPointRange(from_value=1.0, to_value=1000.0)]))

@@ -28,6 +28,8 @@ from servo_bridge.twin import DigitalTwin, JointMap, TwinError, TwinState
 
 __all__ = ['IDLE_AFTER', 'MockBridgeNode', 'fiber_quaternion', 'main']
 
+#: Allowed ``lag`` (s); ``gaitctl up --lag`` checks it before starting the node.
+LAG_RANGE = (0.0, 10.0)
 #: Seconds without commands after which the twin advances on its own (coasting, holding).
 IDLE_AFTER = 0.5
 #: Queue depth of the command subscription and the state publishers: a twin that stalls for
@@ -65,7 +67,8 @@ class MockBridgeNode(Node):
         self.declare_parameter('lag', 0.0, ParameterDescriptor(
             description='First-order actuator time constant (s); 0 = ideal joints.',
             read_only=True,
-            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=10.0)]))
+            floating_point_range=[FloatingPointRange(from_value=LAG_RANGE[0],
+                                                     to_value=LAG_RANGE[1])]))
         self.declare_parameter('substep', 0.001, ParameterDescriptor(
             description='Integration step of the twin (s).', read_only=True,
             floating_point_range=[FloatingPointRange(from_value=1e-5, to_value=0.05)]))

@@ -201,9 +201,21 @@ def _stop_all(procs: list[tuple[str, subprocess.Popen[Any]]]) -> None:
                 p.wait(max(0.0, deadline - time.monotonic()))
 
 
+def _check_ranges(args: argparse.Namespace) -> None:
+    """Refuse --rate and --lag outside the nodes' parameter ranges before anything starts."""
+    from gait_executor.executor_node import RATE_RANGE
+    from servo_bridge.mock_bridge_node import LAG_RANGE
+
+    for option, value, (low, high), unit in (('--rate', args.rate, RATE_RANGE, 'Hz'),
+                                             ('--lag', args.lag, LAG_RANGE, 's')):
+        if not low <= value <= high:  # also refuses nan
+            raise GaitctlError(f'{option} {value:g} is outside {low:g}..{high:g} {unit}')
+
+
 def up(args: argparse.Namespace) -> int:
     """Start the processes and wait; return 0 after a clean stop, 1 if a process failed."""
     try:
+        _check_ranges(args)
         commands = suite_commands(args.robot, mock=args.mock, port=args.port, lag=args.lag,
                                   rate=args.rate, record=args.record)
     except GaitctlError as exc:

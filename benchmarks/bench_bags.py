@@ -4,7 +4,7 @@ Benchmark of the bag tools: recording throughput, maximum sustained rate, replay
 Run: ``scripts/env python benchmarks/bench_bags.py [--quick]``. Prints figures:
 
 1. Writer alone (no ROS): JointState messages/s and MB/s into split MCAP files.
-2. ``recorder_node`` as a process, fed by ``gait_executor.traffic`` (another process):
+2. ``recorder_node`` as a process, fed by ``gait_experiments.traffic`` (another process):
    JointState at 1 kHz on 10 topics for a few seconds: messages/s and MB/s recorded, and the
    share of the published messages that reached the bag.
 3. Maximum sustained rate: the aggregate rate (10 topics) is raised step by step until the
@@ -32,7 +32,7 @@ import time
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-RECORDER = ROOT / 'ros2_ws' / 'install' / 'gait_executor' / 'lib' / 'gait_executor' / \
+RECORDER = ROOT / 'ros2_ws' / 'install' / 'gait_experiments' / 'lib' / 'gait_experiments' / \
     'recorder_node'
 
 
@@ -47,7 +47,7 @@ def ros_env() -> dict[str, str]:
 
 def joint_state_bytes(k: int) -> bytes:
     """Return a 6-joint JointState in CDR."""
-    from gait_executor.bag import default_message, suite_typestore
+    from gait_experiments.bag import default_message, suite_typestore
 
     msg = default_message('sensor_msgs/msg/JointState', name=[f'joint_{j}' for j in range(6)],
                           position=np.full(6, float(k)), velocity=np.zeros(6))
@@ -56,7 +56,7 @@ def joint_state_bytes(k: int) -> bytes:
 
 def bench_writer(tmp: Path, n: int) -> None:
     """Print the pure writer's throughput."""
-    from gait_executor.bag import BagWriter
+    from gait_experiments.bag import BagWriter
 
     data = joint_state_bytes(1)
     start = time.perf_counter()
@@ -79,7 +79,7 @@ def record_run(tmp: Path, name: str, rate: float, topics: int, duration: float,
     :returns: (recorded fraction, recorded count, published count, MB written, achieved
         aggregate publish rate).
     """
-    from gait_executor.bag import BagReader
+    from gait_experiments.bag import BagReader
 
     bag = tmp / name
     topic_list = '[' + ','.join(f"'/traffic_{i}'" for i in range(topics)) + ']'
@@ -89,7 +89,7 @@ def record_run(tmp: Path, name: str, rate: float, topics: int, duration: float,
                            start_new_session=True)
     time.sleep(1.0)
     start = time.monotonic()
-    pub = subprocess.run([sys.executable, '-m', 'gait_executor.traffic', '--rate', str(rate),
+    pub = subprocess.run([sys.executable, '-m', 'gait_experiments.traffic', '--rate', str(rate),
                           '--topics', str(topics), '--duration', str(duration),
                           '--wait-subscribers', '1'], env=env, capture_output=True, text=True,
                          timeout=duration + 60, check=False)
@@ -141,8 +141,8 @@ def bench_replay(tmp: Path, env: dict[str, str], seconds: float) -> None:
     from rclpy.executors import SingleThreadedExecutor
     from sensor_msgs.msg import JointState
 
-    from gait_executor.bag import BagWriter
-    from gait_executor.replay import Player, ReplaySettings
+    from gait_experiments.bag import BagWriter
+    from gait_experiments.replay import Player, ReplaySettings
 
     bag = tmp / 'replay'
     n = int(seconds * 1000)

@@ -4,7 +4,7 @@ Benchmark of the gait simulations: one reduced and one full cycle per system, an
 Run: ``scripts/env python benchmarks/bench_gaits.py [--quick]``. For the first library gait
 of every system it prints:
 
-1. ``reduced``: :func:`gait_planner.simulate.simulate` (vectorised compiled evaluators,
+1. ``reduced``: :func:`gait_mechanics.simulate.simulate` (vectorised compiled evaluators,
    sixth-order Magnus on the group, rho by Gauss-Legendre quadrature, step-doubling error
    control to 1e-11), ms per cycle, warm model.
 2. ``full``: the full Lagrange-d'Alembert route (DOP853 at rtol 1e-12), ms per cycle.
@@ -31,7 +31,7 @@ def _baseline(system_id: str, model: Any, gait: Any) -> tuple[np.ndarray, float]
     import sympy as sp
     from scipy.integrate import solve_ivp
 
-    from gait_planner.model import derive
+    from gait_mechanics.model import derive
 
     rm = derive(system_id)
     subs = {p: model.parameters[p.name] for p in rm.parameters}
@@ -79,10 +79,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--quick', action='store_true', help='one repetition, fewer systems')
     args = parser.parse_args()
-    from gait_planner.catalog import SYSTEM_IDS
-    from gait_planner.gaits import library_gaits
-    from gait_planner.model import load_model
-    from gait_planner.simulate import simulate
+    from gait_mechanics.catalog import SYSTEM_IDS
+    from gait_mechanics.gaits import library_gaits
+    from gait_mechanics.model import load_model
+    from gait_mechanics.simulate import simulate
 
     repeat = 1 if args.quick else 3
     systems = SYSTEM_IDS[:3] if args.quick else SYSTEM_IDS

@@ -7,7 +7,7 @@ Run: ``scripts/env python benchmarks/bench_mechanics.py [--grid N] [--repeat K]`
    generation with CSE, writing and importing the module), split into the symbolic reduction
    and the rest, and the total against the target (< 60 s for every system).
 2. Cached load: ``load_model`` in a fresh process on a warm cache (the numpy import; the
-   import of gait_planner.model plus the call; the whole process including the interpreter
+   import of gait_mechanics.model plus the call; the whole process including the interpreter
    start), against the target (< 0.3 s), and whether sympy was imported.
 3. ``gaitplan inspect SYSTEM --at ... --json`` process wall time on a warm cache.
 4. The floating snake's A and height functions on an N x N grid (default 256): the compiled
@@ -39,9 +39,9 @@ def _best(fn, repeat: int) -> float:
 
 
 def bench_cold(cache_dir: Path) -> list[tuple[str, float, float]]:
-    from gait_planner.catalog import available_system_ids, get_description
-    from gait_planner.model import clear_memory_cache, load_model
-    from gait_planner.reduction import reduce
+    from gait_mechanics.catalog import available_system_ids, get_description
+    from gait_mechanics.model import clear_memory_cache, load_model
+    from gait_mechanics.reduction import reduce
 
     rows = []
     for sid in available_system_ids():
@@ -62,7 +62,7 @@ import sys, time
 t0 = time.perf_counter()
 import numpy
 t1 = time.perf_counter()
-from gait_planner.model import load_model
+from gait_mechanics.model import load_model
 m = load_model(sys.argv[1], cache_dir=sys.argv[2])
 t2 = time.perf_counter()
 print(t1 - t0, t2 - t1, 'sympy' in sys.modules)
@@ -84,7 +84,7 @@ def bench_warm(cache_dir: Path,
 
 def bench_inspect(cache_dir: Path, systems: list[str]) -> list[tuple[str, float]]:
     exe = shutil.which('gaitplan')
-    cmd = [exe] if exe else [sys.executable, '-m', 'gait_planner.cli']
+    cmd = [exe] if exe else [sys.executable, '-m', 'gait_mechanics.cli']
     env = dict(os.environ, GAIT_PLANNER_CACHE=str(cache_dir))
     at = {'trikke': '0.4', 'four_link_snake': '0.3,-0.4,0.5'}
     rows = []
@@ -113,7 +113,7 @@ def closed_form_height(a1: np.ndarray, a2: np.ndarray) -> np.ndarray:
 
 
 def bench_grid(cache_dir: Path, n: int, repeat: int) -> list[tuple[str, float, float, float]]:
-    from gait_planner.model import load_model
+    from gait_mechanics.model import load_model
 
     model = load_model('floating_snake', cache_dir=cache_dir)
     ax = np.linspace(-np.pi, np.pi, n)
@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
                   f'{"yes" if sym else "no":>6s}')
         worst = max(r[2] for r in warm)
         worst_np = max(r[1] + r[2] for r in warm)
-        print(f'   worst load (import gait_planner.model + load_model) {worst:.3f} s, with the '
+        print(f'   worst load (import gait_mechanics.model + load_model) {worst:.3f} s, with the '
               f'numpy import {worst_np:.3f} s   target < 0.3 s: '
               f'{"met" if worst < 0.3 else "NOT met"}')
 

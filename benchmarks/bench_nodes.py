@@ -83,7 +83,7 @@ def _ms(values: np.ndarray) -> str:
 
 def bench_plan(node: object, robots: list[str], calls: int) -> None:
     """Measure PlanGait round trips per robot (first library gait, 1 cycle)."""
-    from gait_planner.robot_config import load_robot
+    from gait_common.robot_config import load_robot
     from gait_interfaces.srv import ListGaits, PlanGait
 
     proc = _start(_exe('gait_planner', 'planner_node'))
@@ -238,7 +238,7 @@ def main() -> None:
     os.environ.setdefault('ROS_DOMAIN_ID', '87')
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     import rclpy
-    from gait_planner.robot_config import list_robots
+    from gait_common.robot_config import list_robots
 
     rclpy.init()
     node = rclpy.create_node('bench_nodes')

@@ -28,7 +28,7 @@ activate_suite() {
   # ament_python installs console scripts to install/<pkg>/lib/<pkg> (where `ros2 run` looks);
   # put them on PATH so that gaitctl and gaitplan are plain commands.
   local pkg
-  for pkg in gait_planner gait_executor servo_bridge gait_bringup; do
+  for pkg in gait_mechanics gait_planner gait_executor gait_experiments servo_bridge gait_bringup; do
     PATH="$WS/install/$pkg/lib/$pkg:$PATH"
   done
   export PATH

@@ -15,7 +15,7 @@ import subprocess
 import sys
 from typing import Any
 
-from gait_executor.bag import (
+from gait_experiments.bag import (
     BagError, BagReader, BagWriter, default_message, load_metadata, recover_bag,
     suite_typestore)
 import numpy as np
@@ -79,10 +79,10 @@ def test_recorder_node_on_a_full_tmpfs(tiny_disk: Path, tmp_path: Path,
                                        spawn: Callable[..., Any],
                                        wait_until: Callable[..., None]) -> None:
     bag_dir = tiny_disk / 'rec'
-    recorder = ros_process('gait_executor', 'recorder_node', '--ros-args', '-p',
+    recorder = ros_process('gait_experiments', 'recorder_node', '--ros-args', '-p',
                            f'output:={bag_dir}', '-p', "topics:=['/traffic_0']", '-p',
                            'max_split_duration:=0.25')
-    spawn([sys.executable, '-m', 'gait_executor.traffic', '--rate', '1000', '--duration',
+    spawn([sys.executable, '-m', 'gait_experiments.traffic', '--rate', '1000', '--duration',
            '10', '--wait-subscribers', '1'])
     wait_until(lambda: not recorder.alive(), 30, what='the recorder to stop on a full disk')
     assert recorder.popen.returncode == 1

@@ -9,7 +9,7 @@ import subprocess
 import sys
 from typing import Any
 
-from gait_executor.bag import BagReader
+from gait_experiments.bag import BagReader
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -28,7 +28,7 @@ def test_record_for_a_duration_then_info_and_analyze(
     bag_dir = tmp_path / 'rec'
     record = spawn([sys.executable, str(GAITCTL), 'record', '--topics', '/traffic_0', '-o',
                     str(bag_dir), '--duration', '4', '--context', 'operator=test'])
-    traffic = spawn([sys.executable, '-m', 'gait_executor.traffic', '--rate', '200',
+    traffic = spawn([sys.executable, '-m', 'gait_experiments.traffic', '--rate', '200',
                      '--duration', '1', '--wait-subscribers', '1'])
     wait_until(lambda: not record.alive(), 30, what='gaitctl record to stop')
     assert record.popen.returncode == 0, record.output()

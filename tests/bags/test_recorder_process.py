@@ -1,7 +1,7 @@
 """
 The recorder node as a process: ``kill -9`` under 1 kHz traffic, then recovery; clean stop.
 
-Traffic comes from ``python -m gait_executor.traffic`` (another process): JointState
+Traffic comes from ``python -m gait_experiments.traffic`` (another process): JointState
 message ``k`` carries ``k`` in ``position[0]`` and its send deadline in ``header.stamp``.
 """
 
@@ -14,8 +14,8 @@ import subprocess
 import sys
 import time
 
-from gait_executor.bag import BagReader, load_metadata
-from gait_executor.bag.mcap import scan_file
+from gait_experiments.bag import BagReader, load_metadata
+from gait_experiments.bag.mcap import scan_file
 import pytest
 
 # Timing-sensitive: these run one at a time on one worker (see conftest.py).
@@ -46,9 +46,9 @@ def test_kill_9_after_5_s_of_1_khz_then_recover(
         ros_process: Callable[..., object], spawn: Callable[..., object], tmp_path: Path,
         wait_until: Callable[..., None]) -> None:
     bag_dir = tmp_path / 'crash'
-    recorder = ros_process('gait_executor', 'recorder_node', '--ros-args', '-p',
+    recorder = ros_process('gait_experiments', 'recorder_node', '--ros-args', '-p',
                            f'output:={bag_dir}', '-p', "topics:=['/traffic_0']")
-    traffic = spawn([sys.executable, '-m', 'gait_executor.traffic', '--rate', '1000',
+    traffic = spawn([sys.executable, '-m', 'gait_experiments.traffic', '--rate', '1000',
                      '--duration', '7', '--wait-subscribers', '1'])
     wait_until(lambda: 'traffic: started' in traffic.output(), 30, what='traffic start')
     started = time.monotonic()
@@ -92,13 +92,13 @@ def test_sigint_finishes_the_bag_with_latched_topic_qos(
                                                durability=DurabilityPolicy.TRANSIENT_LOCAL))
     latched.publish(JointTrajectory(joint_names=['a1', 'a2']))
     bag_dir = tmp_path / 'clean'
-    recorder = ros_process('gait_executor', 'recorder_node', '--ros-args', '-p',
+    recorder = ros_process('gait_experiments', 'recorder_node', '--ros-args', '-p',
                            f'output:={bag_dir}', '-p',
                            "topics:=['/traffic_0','/gait_planner/joint_trajectory']", '-p',
                            'max_split_duration:=0.5')
     wait_until(lambda: 'recording /gait_planner/joint_trajectory' in recorder.output(), 20,
                what='the recorder to find the latched topic')
-    traffic = spawn([sys.executable, '-m', 'gait_executor.traffic', '--rate', '200',
+    traffic = spawn([sys.executable, '-m', 'gait_experiments.traffic', '--rate', '200',
                      '--duration', '1.5', '--wait-subscribers', '1'])
     wait_until(lambda: 'published' in traffic.output(), 30, what='traffic end')
     recorder.signal(signal.SIGINT)

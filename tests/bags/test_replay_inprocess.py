@@ -7,7 +7,7 @@ import threading
 import time
 from typing import Any
 
-from gait_executor.bag import BagWriter, default_message, suite_typestore
+from gait_experiments.bag import BagWriter, default_message, suite_typestore
 import numpy as np
 import pytest
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability
@@ -38,7 +38,7 @@ def make_bag(path: Path) -> None:
 def test_loop_replays_until_stopped(tmp_path: Path, rclpy_context: Any) -> None:
     import rclpy
 
-    from gait_executor.replay import Player, ReplaySettings
+    from gait_experiments.replay import Player, ReplaySettings
 
     make_bag(tmp_path / 'bag')
     node = rclpy.create_node('player', context=rclpy_context)
@@ -65,7 +65,7 @@ def test_latched_topic_is_replayed_latched(tmp_path: Path, rclpy_context: Any) -
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from trajectory_msgs.msg import JointTrajectory
 
-    from gait_executor.replay import Player, ReplaySettings
+    from gait_experiments.replay import Player, ReplaySettings
 
     make_bag(tmp_path / 'bag')
     node = rclpy.create_node('player', context=rclpy_context)

@@ -18,7 +18,7 @@ import threading
 import time
 from typing import Any
 
-from gait_executor.bag import BagWriter, default_message, suite_typestore
+from gait_experiments.bag import BagWriter, default_message, suite_typestore
 import numpy as np
 import pytest
 

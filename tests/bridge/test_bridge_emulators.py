@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from gait_planner.robot_config import robot_path
+from gait_common.robot_config import robot_path
 import pytest
 from servo_bridge.emulators import MaestroEmulator, RoboclawEmulator, Ssc32Emulator
 import yaml

@@ -2,9 +2,9 @@
 Every Python package's imports are declared in its package.xml; no python3-* key goes unused.
 
 Reference: the import statements themselves (``ast`` over each package's sources, imports
-inside functions included), mapped to rosdep keys. A module of another ROS package must be a
-``<depend>``/``<exec_depend>``; a third-party module its ``python3-*`` key. Test sources count
-for ``<test_depend>``.
+inside functions included, launch files too), mapped to rosdep keys. A module of another ROS
+package must be a ``<depend>``/``<exec_depend>``; a third-party module its ``python3-*`` key.
+Test sources count for ``<test_depend>``.
 """
 
 from __future__ import annotations
@@ -17,18 +17,20 @@ import xml.etree.ElementTree as ET
 import pytest
 
 SRC = Path(__file__).resolve().parents[2] / 'ros2_ws' / 'src'
-PACKAGES = ('gait_planner', 'gait_executor', 'servo_bridge', 'gait_bringup')
+PACKAGES = ('gait_mechanics', 'gait_common', 'gait_planner', 'gait_executor', 'gait_experiments',
+            'servo_bridge', 'gait_bringup')
 
 #: Third-party modules and their rosdep keys.
 PYTHON_KEYS = {
     'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'sympy': 'python3-sympy',
     'matplotlib': 'python3-matplotlib', 'yaml': 'python3-yaml', 'serial': 'python3-serial',
-    'rosbags': 'python3-rosbags', 'pytest': 'python3-pytest',
+    'rosbags': 'python3-rosbags-pip', 'pytest': 'python3-pytest',
     'hypothesis': 'python3-hypothesis',
 }
 #: Modules that come with a declared key under another name.
 PROVIDED_BY = {'ament_flake8': 'ament_flake8', 'ament_pep257': 'ament_pep257',
-               'launch': 'launch', 'launch_ros': 'launch_ros'}
+               'launch': 'launch', 'launch_ros': 'launch_ros',
+               'ament_index_python': 'ament_index_python'}
 
 
 def _imports(files: list[Path]) -> set[str]:
@@ -70,7 +72,7 @@ def test_runtime_imports_are_declared_and_python_keys_are_used(package: str) -> 
     run, _ = _declared(package)
     sources = [p for p in (SRC / package).rglob('*.py')
                if 'test' not in p.relative_to(SRC / package).parts[:1]
-               and p.parent.name != 'launch' and p.name != 'setup.py']
+               and p.relative_to(SRC / package) != Path('setup.py')]
     needed = _needed(package, _imports(sources))
     missing = needed - run
     assert not missing, f'{package}/package.xml does not declare {sorted(missing)}'
@@ -87,3 +89,15 @@ def test_test_imports_are_declared(package: str) -> None:
     suite = set(PACKAGES) | {'gait_interfaces'}
     missing = needed - run - test - suite
     assert not missing, f'{package}/package.xml does not declare {sorted(missing)} for tests'
+
+
+def test_every_python_package_is_checked() -> None:
+    python_packages = {p.parent.name for p in SRC.glob('*/setup.py')}
+    assert python_packages == set(PACKAGES)
+
+
+def test_launch_files_are_among_the_checked_sources() -> None:
+    launch = _imports(sorted((SRC / 'gait_bringup' / 'launch').glob('*.py')))
+    assert {'launch', 'launch_ros', 'gait_common'} <= launch
+    run, _ = _declared('gait_bringup')
+    assert {'launch', 'launch_ros', 'gait_common'} <= run

@@ -61,7 +61,7 @@ def _count_submissions(executor_type, context):
 
 
 def test_each_callback_is_submitted_once_while_a_worker_is_busy(rclpy_context):
-    from gait_planner.ros import SteadyMultiThreadedExecutor
+    from gait_common.ros import SteadyMultiThreadedExecutor
 
     submissions, ran = _count_submissions(SteadyMultiThreadedExecutor, rclpy_context)
     runs = ran['ticks'] + ran['blocks']
@@ -74,7 +74,7 @@ def test_each_callback_is_submitted_once_while_a_worker_is_busy(rclpy_context):
 _RACE = r'''
 import sys, types
 import rclpy, rclpy.executors
-from gait_planner.ros import spin_node
+from gait_common.ros import spin_node
 
 real = rclpy.executors._rclpy
 calls = {'n': 0}

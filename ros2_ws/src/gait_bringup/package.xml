@@ -9,9 +9,14 @@
 
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
+  <depend>gait_mechanics</depend>
+  <depend>gait_common</depend>
   <depend>gait_planner</depend>
   <depend>gait_executor</depend>
+  <depend>gait_experiments</depend>
   <depend>servo_bridge</depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>

@@ -3,31 +3,22 @@
 <package format="3">
   <name>gait_executor</name>
   <version>0.1.0</version>
-  <description>Fixed-rate trajectory streaming to the joints, and rosbag2 recording, replay and analysis of gait experiments.</description>
+  <description>Fixed-rate trajectory streaming to the joints: the trajectory sampler, the fixed-rate loop and the executor node.</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
   <depend>rcl_interfaces</depend>
-  <depend>gait_planner</depend>
-  <depend>std_msgs</depend>
+  <depend>gait_common</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
-  <depend>nav_msgs</depend>
-  <depend>rosgraph_msgs</depend>
-  <depend>diagnostic_msgs</depend>
-  <depend>builtin_interfaces</depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-rosbags</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
-  <test_depend>python3-hypothesis</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

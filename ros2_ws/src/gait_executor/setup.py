@@ -17,13 +17,12 @@ setup(
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',
-    description='Fixed-rate trajectory executor and rosbag2 experiment tools',
+    description='Fixed-rate trajectory executor: sampling and streaming to the joints',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
             'executor_node = gait_executor.executor_node:main',
-            'recorder_node = gait_executor.recorder_node:main',
         ],
     },
 )

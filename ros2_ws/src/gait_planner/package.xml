@@ -3,12 +3,14 @@
 <package format="3">
   <name>gait_planner</name>
   <version>0.1.0</version>
-  <description>Geometric-mechanics core (reduction, connections, height and gamma functions, gaits, simulation; pure Python, no ROS) and the planner node that serves gaits as joint trajectories.</description>
+  <description>Gait planning (library gait, period, direction goal, approach, limits, prediction; no ROS in planning*.py) and the planner node that serves gaits as joint trajectories and runs the ExecuteGait action.</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
+  <depend>gait_mechanics</depend>
+  <depend>gait_common</depend>
   <depend>rcl_interfaces</depend>
   <depend>builtin_interfaces</depend>
   <depend>std_msgs</depend>
@@ -19,10 +21,6 @@
   <depend>sensor_msgs</depend>
   <depend>action_msgs</depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-sympy</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

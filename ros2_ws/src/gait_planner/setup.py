@@ -17,12 +17,11 @@ setup(
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',
-    description='Geometric-mechanics core and gait planner node',
+    description='Gait planning and the gait planner node',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'gaitplan = gait_planner.cli:main',
             'planner_node = gait_planner.planner_node:main',
         ],
     },

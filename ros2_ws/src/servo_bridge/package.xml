@@ -10,7 +10,9 @@
   <exec_depend>rclpy</exec_depend>
   <depend>gait_interfaces</depend>
   <depend>rcl_interfaces</depend>
-  <depend>gait_planner</depend>
+  <depend>gait_common</depend>
+  <!-- The mock bridge (digital twin) integrates the compiled model. -->
+  <depend>gait_mechanics</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>

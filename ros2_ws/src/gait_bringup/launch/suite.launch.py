@@ -10,7 +10,7 @@ twin) when the robot's hardware protocol is ``mock`` or ``mock:=true``, else the
 ``servo_bridge_node`` (``port`` overrides the robot file's port).
 """
 
-from gait_planner.robot_config import load_robot
+from gait_common.robot_config import load_robot
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration

@@ -3,7 +3,7 @@
 import pytest
 
 from gait_bringup.gaitctl import build_parser, DASH_VALUE_OPTIONS, main
-from gait_planner.cli.dispatch import join_dash_values
+from gait_mechanics.cli.dispatch import join_dash_values
 
 
 def _parse(*argv):

@@ -1,10 +1,10 @@
-"""Tests of gait_planner.robot_config: the shipped files load, the schema names bad keys."""
+"""Tests of gait_common.robot_config: the shipped files load, the schema names bad keys."""
 
 import copy
 import math
 from pathlib import Path
 
-from gait_planner.robot_config import (
+from gait_common.robot_config import (
     KNOWN_SYSTEMS, list_robots, load_robot, parse_robot, RobotConfigError)
 import pytest
 import yaml

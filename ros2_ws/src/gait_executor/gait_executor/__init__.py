@@ -1,1 +1,1 @@
-"""Fixed-rate trajectory executor and rosbag2 experiment tools."""
+"""Fixed-rate trajectory executor: trajectory sampling and streaming to the joints."""

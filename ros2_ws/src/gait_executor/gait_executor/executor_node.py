@@ -21,8 +21,8 @@ from typing import Any
 from gait_executor.loop import FixedRateLoop
 from gait_executor.sampler import JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler
 from gait_interfaces.msg import ExecutorState
-from gait_planner.robot_config import load_robot
-from gait_planner.ros import spin_node
+from gait_common.robot_config import load_robot
+from gait_common.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node

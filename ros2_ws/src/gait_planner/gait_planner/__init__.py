@@ -1,1 +1,1 @@
-"""Geometric-mechanics core and gait planner node."""
+"""Gait planning (no ROS) and the gait planner node (the ROS adapter)."""

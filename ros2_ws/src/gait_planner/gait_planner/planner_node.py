@@ -22,7 +22,7 @@ from gait_interfaces.srv import ListGaits, PlanGait
 from gait_planner import planning
 from gait_planner.planner_node_msgs import (
     gait_info_msg, path_msg, prediction_msg, request_from_msg, trajectory_msg)
-from gait_planner.ros import spin_node
+from gait_common.ros import spin_node
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rcl_interfaces.msg import FloatingPointRange

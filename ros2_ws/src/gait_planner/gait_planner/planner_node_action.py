@@ -23,7 +23,7 @@ from typing import Any
 from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
-from gait_planner.lie import group_by_name
+from gait_mechanics.lie import group_by_name
 from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg
 from nav_msgs.msg import Odometry
 import numpy as np

@@ -124,7 +124,7 @@ def plan_gait(request: PlanRequest, *, current_joints: dict[str, float] | None =
     :returns: the plan.
     :raises PlanError: When the request is invalid or cannot be planned (message says why).
     """
-    errors = core_module('gait_planner.errors')
+    errors = core_module('gait_mechanics.errors')
     try:
         return _plan(request, overrides or PlannerOverrides(), current_joints)
     except (errors.ModelError, errors.GaitError) as exc:
@@ -138,7 +138,7 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     target = resolve(request.robot, request.system, overrides)
     period_req = _number(request.period, 'period')
     scale = _number(request.amplitude_scale, 'amplitude_scale') or 1.0
-    from gait_planner.gaits.base import MAX_PERIOD, MIN_PERIOD  # the gaits' own bounds
+    from gait_mechanics.gaits.base import MAX_PERIOD, MIN_PERIOD  # the gaits' own bounds
 
     if not (period_req == 0.0 or MIN_PERIOD <= period_req <= MAX_PERIOD):
         raise PlanError(f'period: must be in [{MIN_PERIOD:g}, {MAX_PERIOD:g}] seconds (0 = the '
@@ -248,8 +248,8 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
                        axis=1)
     r_dot = np.concatenate([vpa / joints.gain[:, None], gait.r_dot(tp_g)[:, 1:],
                             vpd[:, 1:] / joints.gain[:, None]], axis=1)
-    simulate_mod = core_module('gait_planner.simulate')
-    errors = core_module('gait_planner.errors')
+    simulate_mod = core_module('gait_mechanics.simulate')
+    errors = core_module('gait_mechanics.errors')
     try:
         pred = simulate_mod.predict_motion(model, t_pred, r, r_dot=r_dot, substeps=1)
     except errors.GaitError as exc:

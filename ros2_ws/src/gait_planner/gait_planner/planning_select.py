@@ -92,12 +92,12 @@ def core_module(name: str) -> Any:
 
 def known_systems() -> tuple[str, ...]:
     """Return the mechanics-core system ids."""
-    return tuple(core_module('gait_planner.catalog').SYSTEM_IDS)
+    return tuple(core_module('gait_mechanics.catalog').SYSTEM_IDS)
 
 
 def known_robots() -> tuple[str, ...]:
     """Return the robot configuration ids (none found when gait_bringup is not installed)."""
-    from gait_planner.robot_config import list_robots
+    from gait_common.robot_config import list_robots
 
     return tuple(list_robots())
 
@@ -125,7 +125,7 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
                         f'{", ".join(known_robots())}; known systems: '
                         f'{", ".join(known_systems())}.')
     if robot:
-        from gait_planner.robot_config import load_robot, RobotConfigError
+        from gait_common.robot_config import load_robot, RobotConfigError
 
         try:
             config = load_robot(robot)
@@ -151,8 +151,8 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
 def target_model(target: Target) -> Any:
     """Return the compiled model of a target (cached; PlanError on a model error)."""
     def load() -> Any:
-        load_model = core_module('gait_planner.model').load_model
-        errors = core_module('gait_planner.errors')
+        load_model = core_module('gait_mechanics.model').load_model
+        errors = core_module('gait_mechanics.errors')
         try:
             return load_model(target.system, params=dict(target.params) or None,
                               parameter_set=target.parameter_set)
@@ -164,8 +164,8 @@ def target_model(target: Target) -> Any:
 
 def library_specs(system: str) -> tuple[Any, ...]:
     """Return the library gait specs of a system (PlanError on a gait error)."""
-    gaits = core_module('gait_planner.gaits')
-    errors = core_module('gait_planner.errors')
+    gaits = core_module('gait_mechanics.gaits')
+    errors = core_module('gait_mechanics.errors')
     try:
         return tuple(gaits.library_gaits(system))
     except errors.GaitError as exc:
@@ -180,8 +180,8 @@ def simulate_cycle(model: Any, gait: Any, key: Any) -> Any:
     invariant under time scaling when rho starts at 0.
     """
     def run() -> Any:
-        simulate = core_module('gait_planner.simulate').simulate
-        errors = core_module('gait_planner.errors')
+        simulate = core_module('gait_mechanics.simulate').simulate
+        errors = core_module('gait_mechanics.errors')
         try:
             return simulate(model, gait, 1)
         except errors.GaitError as exc:
@@ -317,7 +317,7 @@ def select_gait(request: PlanRequest, target: Target, model: Any,
     if sum(given) != 1:
         raise PlanError('give exactly one of gait, expressions or direction_goal '
                         f'(got {sum(given)}); list the gaits with ListGaits.')
-    errors = core_module('gait_planner.errors')
+    errors = core_module('gait_mechanics.errors')
     if request.direction_goal:
         return choose_direction(model, request.direction_goal, scale)
     if request.gait:
@@ -334,7 +334,7 @@ def select_gait(request: PlanRequest, target: Target, model: Any,
         key: Any = (name, reverse, scale)
         label = f'{request.gait!r}'
     else:
-        gaits = core_module('gait_planner.gaits')
+        gaits = core_module('gait_mechanics.gaits')
         try:
             gait = gaits.expression_gait(target.system, request.expressions,
                                          params=dict(target.params) or None,

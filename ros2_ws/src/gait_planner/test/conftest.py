@@ -1,18 +1,16 @@
 """
-Fixtures shared by the gait_planner unit tests.
+Fixtures of the gait_planner unit tests.
 
-Every test session uses its own model cache directory (``GAIT_PLANNER_CACHE`` points to a
-session temporary directory), so tests never read or write the user's cache and a cold
-derivation is exercised once per session.
+As in gait_mechanics' tests, the session uses its own model cache directory
+(``GAIT_PLANNER_CACHE`` points to a session temporary directory), so the planning tests never
+read or write the user's cache.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
-import functools
+from collections.abc import Iterator
 import os
 from pathlib import Path
-from typing import Any
 
 import pytest
 
@@ -28,28 +26,3 @@ def session_model_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Pa
         os.environ.pop('GAIT_PLANNER_CACHE', None)
     else:
         os.environ['GAIT_PLANNER_CACHE'] = old
-
-
-@functools.cache
-def _derive(system_id: str) -> Any:
-    from gait_planner.model import derive
-
-    return derive(system_id)
-
-
-@pytest.fixture(scope='session')
-def derived() -> Callable[[str], Any]:
-    """Return a function giving the symbolic ReducedModel of a system, once per session."""
-    return _derive
-
-
-@pytest.fixture(scope='session')
-def model_of(session_model_cache: Path) -> Callable[..., Any]:
-    """Return a function loading a compiled model (load_model) in the session cache."""
-    from gait_planner.model import load_model
-
-    def get(system_id: str, params: dict[str, float] | None = None,
-            parameter_set: str | None = None) -> Any:
-        return load_model(system_id, params, parameter_set)
-
-    return get

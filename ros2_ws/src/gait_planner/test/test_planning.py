@@ -7,11 +7,11 @@ core's own simulation of the chosen gait (direction goals), and hand-made bad re
 
 import math
 
-from gait_planner.robot_config import list_robots, load_robot
+from gait_common.robot_config import list_robots, load_robot
 from gait_planner import planning as P  # noqa: N812
-from gait_planner.gaits import get_gait, library_gaits
-from gait_planner.model import load_model
-from gait_planner.simulate import simulate
+from gait_mechanics.gaits import get_gait, library_gaits
+from gait_mechanics.model import load_model
+from gait_mechanics.simulate import simulate
 from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest

@@ -25,8 +25,8 @@ import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from gait_planner.robot_config import load_robot
-from gait_planner.ros import spin_node
+from gait_common.robot_config import load_robot
+from gait_common.ros import spin_node
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -339,7 +339,7 @@ def main(args: list[str] | None = None) -> int:
     """
     Run the bridge node (``servo_bridge_node --ros-args -p robot:=ID -p port:=PATH``).
 
-    :func:`gait_planner.ros.spin_node` runs it, so a SIGTERM that shuts the context down
+    :func:`gait_common.ros.spin_node` runs it, so a SIGTERM that shuts the context down
     between two waits ends the spin cleanly (rclpy 7.1.6 raises RCLError there, not
     ExternalShutdownException); ``destroy_node`` then holds and closes the port.
     """

@@ -2,7 +2,7 @@
 The ``hardware`` section of a robot configuration, parsed and validated (pure Python).
 
 ``parse_hardware(mapping, joint_names)`` turns the raw mapping that
-``gait_planner.robot_config`` keeps into a :class:`HardwareConfig`; every error is a
+``gait_common.robot_config`` keeps into a :class:`HardwareConfig`; every error is a
 :class:`HardwareConfigError` whose message starts with the key path, e.g.
 ``hardware.channels[1].channel: must be in 0..23 for maestro, got 30.``
 

@@ -16,8 +16,8 @@ import math
 import threading
 from typing import Any
 
-from gait_planner.robot_config import load_robot
-from gait_planner.ros import spin_node
+from gait_common.robot_config import load_robot
+from gait_common.ros import spin_node
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
@@ -78,7 +78,7 @@ class MockBridgeNode(Node):
         if not robot:
             raise SystemExit('mock_bridge: parameter robot is required '
                              '(--ros-args -p robot:=sim_vi_snakeboard)')
-        from gait_planner.model import load_model  # sympy: imported once the node starts
+        from gait_mechanics.model import load_model  # sympy: imported once the node starts
 
         self.config = load_robot(robot)
         model = load_model(self.config.system, params=dict(self.config.parameters) or None,

@@ -10,7 +10,7 @@ Tests of the digital twin with models whose motion has a closed form.
 from dataclasses import dataclass
 import math
 
-from gait_planner.lie import SE2
+from gait_mechanics.lie import SE2
 import numpy as np
 import pytest
 from servo_bridge.twin import DigitalTwin, JointMap, TwinError
@@ -141,9 +141,9 @@ def test_twin_matches_the_full_dynamics_on_the_ch8_robot():
     The twin must carry the momentum residual term; its pose after one cycle of KD phi3 is
     compared with the full Lagrange-d'Alembert simulation of the core (an independent route).
     """
-    from gait_planner.gaits import library_gaits
-    from gait_planner.model import load_model
-    from gait_planner.simulate import simulate
+    from gait_mechanics.gaits import library_gaits
+    from gait_mechanics.model import load_model
+    from gait_mechanics.simulate import simulate
 
     spec = next(s for s in library_gaits('vi_snakeboard') if s.name == 'ch8_KD_phi3')
     model = load_model('vi_snakeboard', parameter_set='ch8_robot')

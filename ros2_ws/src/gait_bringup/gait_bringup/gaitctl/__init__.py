@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gait_planner.cli import dispatch
+from gait_mechanics.cli import dispatch
 
 __all__ = ['COMMAND_MODULES', 'DASH_VALUE_OPTIONS', 'build_parser', 'main']
 

@@ -75,8 +75,8 @@ def format_table(summary: dict[str, Any]) -> str:
 
 def analyze(args: argparse.Namespace) -> int:
     """Analyse the bag, write the outputs, print the report; 1 on a bad bag."""
-    from gait_executor.analysis_figures import analyze_to_dir
-    from gait_executor.bag import BagError
+    from gait_experiments.analysis_figures import analyze_to_dir
+    from gait_experiments.bag import BagError
 
     try:
         result = analyze_to_dir(args.bag, args.out, figures=not args.no_figures,

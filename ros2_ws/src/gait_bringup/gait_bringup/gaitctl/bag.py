@@ -29,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def bag_info(args: argparse.Namespace) -> int:
     """Print the bag's description; 1 when it is not a bag."""
-    from gait_executor.bag import BagError, format_info
+    from gait_experiments.bag import BagError, format_info
 
     try:
         print(format_info(args.bag, custom_data=args.custom_data))
@@ -41,7 +41,7 @@ def bag_info(args: argparse.Namespace) -> int:
 
 def bag_recover(args: argparse.Namespace) -> int:
     """Recover the bag and print what was done; 1 when nothing could be recovered."""
-    from gait_executor.bag import BagError, recover_bag
+    from gait_experiments.bag import BagError, recover_bag
 
     try:
         report = recover_bag(args.bag)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from gait_bringup.gaitctl._ros import ask_planner
-from gait_planner.robot_config import list_robots
+from gait_common.robot_config import list_robots
 
 __all__ = ['list_gaits', 'register', 'split_target']
 

@@ -55,10 +55,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def record(args: argparse.Namespace) -> int:
     """Record until Ctrl-C, SIGTERM or --duration; 1 when the bag fails."""
-    from gait_executor.bag import BagError
-    from gait_executor.recorder import (
+    from gait_experiments.bag import BagError
+    from gait_experiments.recorder import (
         DEFAULT_TOPICS, default_bag_name, RecorderSettings, run_recorder)
-    from gait_executor.recorder_node import load_context_file
+    from gait_experiments.recorder_node import load_context_file
 
     topics = tuple(args.topics or []) + tuple(args.topics_opt or [])
     try:

@@ -39,8 +39,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def replay(args: argparse.Namespace) -> int:
     """Replay the bag; 1 on a bad bag or argument."""
-    from gait_executor.bag import BagError
-    from gait_executor.replay import parse_remaps, Player, ReplaySettings
+    from gait_experiments.bag import BagError
+    from gait_experiments.replay import parse_remaps, Player, ReplaySettings
     import rclpy
     from rclpy.context import Context
 

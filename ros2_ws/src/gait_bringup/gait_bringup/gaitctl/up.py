@@ -19,7 +19,7 @@ import time
 from typing import Any
 
 from gait_bringup.gaitctl._ros import find_executable, GaitctlError
-from gait_planner.robot_config import load_robot, RobotConfigError
+from gait_common.robot_config import load_robot, RobotConfigError
 
 __all__ = ['recorder_command', 'register', 'suite_commands', 'up']
 
@@ -82,9 +82,9 @@ def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
 
 def recorder_command(output: str, robot_config: Any = None) -> list[str]:
     """Return the argv of a recorder_node writing the suite topics to ``output``."""
-    from gait_executor.recorder import recorder_argv
+    from gait_experiments.recorder import recorder_argv
 
-    exe = find_executable('gait_executor', 'recorder_node')
+    exe = find_executable('gait_experiments', 'recorder_node')
     return [str(exe), *recorder_argv(output, robot_config=robot_config)]
 
 

@@ -1,0 +1,23 @@
+"""Install gait_common (ament_python)."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'gait_common'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    package_data={PACKAGE: ['py.typed']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=False,
+    maintainer='Gait suite maintainers',
+    maintainer_email='gait-suite@example.org',
+    description='Robot-file loader and spin helper shared by the gait suite nodes (no sympy)',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+)

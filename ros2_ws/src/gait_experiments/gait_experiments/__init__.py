@@ -1,0 +1,1 @@
+"""Gait experiments: rosbag2 recording, replay and analysis (predicted against measured)."""

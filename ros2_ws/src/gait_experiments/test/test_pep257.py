@@ -1,0 +1,15 @@
+"""ament_pep257 over the gait_experiments package (the ROS 2 standard docstring lint test)."""
+
+from pathlib import Path
+
+from ament_pep257.main import main
+import pytest
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.linter
+@pytest.mark.pep257
+def test_pep257() -> None:
+    rc = main(argv=[str(PACKAGE_DIR)])
+    assert rc == 0, 'Found code style errors / warnings'

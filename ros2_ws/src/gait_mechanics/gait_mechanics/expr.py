@@ -1,0 +1,495 @@
+"""
+Parse user-written gait expressions with a whitelist grammar.
+
+The grammar (precedence climbing, lowest first)::
+
+    expr   := term (('+' | '-') term)*
+    term   := unary (('*' | '/') unary)*
+    unary  := ('-' | '+') unary | power
+    power  := atom (('^' | '**') unary)?          right associative: 2^3^2 = 2^(3^2)
+    atom   := NUMBER | NAME | FUNC '(' expr (',' expr)* ')' | '(' expr ')'
+
+NUMBER is ``1``, ``2.5``, ``.5``, ``1e-3``; NAME is ``t``, ``pi``, ``e`` or one of the
+allowed parameter names; FUNC is one of :data:`FUNCTIONS`. Nothing else is accepted: the text
+is never handed to ``eval``, ``exec``, ``sympify`` or ``parse_expr``. The parser builds its own
+small tree (:class:`Node`, each node remembering its span in the text) and converts it to a
+sympy expression from whitelisted constructors only, so that first and second time derivatives
+are exact. Every error is an :class:`ExpressionError` whose message quotes the expression and
+puts a caret under the offending position.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+import math
+
+import numpy as np
+import sympy as sp
+
+from gait_mechanics.errors import GaitError
+
+__all__ = [
+    'FUNCTIONS',
+    'CompiledExpression',
+    'ExpressionError',
+    'Node',
+    'T',
+    'compile_expression',
+    'parse',
+    'to_sympy',
+]
+
+#: The time symbol of every gait expression (real).
+T = sp.Symbol('t', real=True)
+
+#: Whitelisted functions: name -> (arity, sympy constructor, numpy function).
+FUNCTIONS: dict[str, tuple[int, Callable[..., sp.Expr], Callable[..., np.ndarray]]] = {
+    'sin': (1, sp.sin, np.sin),
+    'cos': (1, sp.cos, np.cos),
+    'tan': (1, sp.tan, np.tan),
+    'asin': (1, sp.asin, np.arcsin),
+    'acos': (1, sp.acos, np.arccos),
+    'atan': (1, sp.atan, np.arctan),
+    'atan2': (2, sp.atan2, np.arctan2),
+    'sinh': (1, sp.sinh, np.sinh),
+    'cosh': (1, sp.cosh, np.cosh),
+    'tanh': (1, sp.tanh, np.tanh),
+    'exp': (1, sp.exp, np.exp),
+    'log': (1, sp.log, np.log),
+    'sqrt': (1, sp.sqrt, np.sqrt),
+    'abs': (1, sp.Abs, np.abs),
+    'sign': (1, sp.sign, np.sign),
+}
+
+_CONSTANTS: dict[str, tuple[sp.Expr, float]] = {'pi': (sp.pi, math.pi), 'e': (sp.E, math.e)}
+_MAX_LENGTH = 2000
+_MAX_DEPTH = 100
+_ORDER_LABEL = ('value', 'first time derivative', 'second time derivative')
+
+
+class ExpressionError(GaitError):
+    """A gait expression that is not in the whitelist grammar or does not evaluate."""
+
+    def __init__(self, message: str, text: str, position: int) -> None:
+        """
+        Build the error with a caret under ``position`` of ``text``.
+
+        :param message: what is wrong (one sentence, no trailing period).
+        :param text: the expression as given.
+        :param position: 0-based character offset of the offending token.
+        """
+        self.text = text
+        self.position = max(0, min(position, len(text)))
+        shown = text.replace('\n', ' ').replace('\t', ' ')
+        super().__init__(
+            f'{message} at position {self.position} of expression {text!r}.\n'
+            f'    {shown}\n    {" " * self.position}^')
+
+
+@dataclass(frozen=True)
+class Node:
+    """
+    One node of the parsed expression tree.
+
+    :param kind: 'num', 'name', 'neg', '+', '-', '*', '/', '^' or 'call'.
+    :param value: the number (a Fraction), the name, or the function name.
+    :param args: child nodes.
+    :param start: first character of the node in the text.
+    :param end: one past its last character.
+    """
+
+    kind: str
+    value: object
+    args: tuple[Node, ...]
+    start: int
+    end: int
+
+
+@dataclass(frozen=True)
+class _Token:
+    kind: str  # 'num', 'name', 'op', 'end'
+    text: str
+    pos: int
+
+
+def _tokenize(text: str) -> list[_Token]:
+    tokens: list[_Token] = []
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        if c in ' \t\n\r':
+            i += 1
+            continue
+        if c.isdigit() or (c == '.' and i + 1 < n and text[i + 1].isdigit()):
+            j = i
+            while j < n and text[j].isdigit():
+                j += 1
+            if j < n and text[j] == '.':
+                j += 1
+                while j < n and text[j].isdigit():
+                    j += 1
+            if j < n and text[j] in 'eE':
+                k = j + 1
+                if k < n and text[k] in '+-':
+                    k += 1
+                if k < n and text[k].isdigit():
+                    while k < n and text[k].isdigit():
+                        k += 1
+                    j = k
+            tokens.append(_Token('num', text[i:j], i))
+            i = j
+            continue
+        if c.isascii() and (c.isalpha() or c == '_'):
+            j = i
+            while j < n and text[j].isascii() and (text[j].isalnum() or text[j] == '_'):
+                j += 1
+            tokens.append(_Token('name', text[i:j], i))
+            i = j
+            continue
+        if text.startswith('**', i):
+            tokens.append(_Token('op', '^', i))
+            i += 2
+            continue
+        if c in '+-*/^(),':
+            tokens.append(_Token('op', c, i))
+            i += 1
+            continue
+        raise ExpressionError(f'unexpected character {c!r}', text, i)
+    tokens.append(_Token('end', '', n))
+    return tokens
+
+
+class _Parser:
+    def __init__(self, text: str, names: frozenset[str]) -> None:
+        self.text = text
+        self.names = names
+        self.tokens = _tokenize(text)
+        self.i = 0
+        self.depth = 0
+
+    def peek(self) -> _Token:
+        return self.tokens[self.i]
+
+    def take(self) -> _Token:
+        tok = self.tokens[self.i]
+        self.i += 1
+        return tok
+
+    def fail(self, message: str, tok: _Token | None = None) -> ExpressionError:
+        tok = tok or self.peek()
+        return ExpressionError(message, self.text, tok.pos)
+
+    def expect(self, op: str) -> _Token:
+        tok = self.peek()
+        if tok.kind != 'op' or tok.text != op:
+            found = 'end of expression' if tok.kind == 'end' else repr(tok.text)
+            raise self.fail(f'expected {op!r} but found {found}')
+        return self.take()
+
+    def parse(self) -> Node:
+        if self.peek().kind == 'end':
+            raise self.fail('empty expression')
+        node = self.expr()
+        tok = self.peek()
+        if tok.kind != 'end':
+            if tok.kind in ('num', 'name') or (tok.kind == 'op' and tok.text == '('):
+                raise self.fail(f'missing operator before {tok.text!r}', tok)
+            raise self.fail(f'unexpected {tok.text!r}', tok)
+        return node
+
+    def enter(self) -> None:
+        self.depth += 1
+        if self.depth > _MAX_DEPTH:
+            raise self.fail(f'expression nested deeper than {_MAX_DEPTH} levels')
+
+    def expr(self) -> Node:
+        self.enter()
+        node = self.term()
+        while self.peek().kind == 'op' and self.peek().text in '+-':
+            op = self.take().text
+            rhs = self.term()
+            node = Node(op, None, (node, rhs), node.start, rhs.end)
+        self.depth -= 1
+        return node
+
+    def term(self) -> Node:
+        node = self.unary()
+        while self.peek().kind == 'op' and self.peek().text in '*/':
+            op = self.take().text
+            rhs = self.unary()
+            node = Node(op, None, (node, rhs), node.start, rhs.end)
+        return node
+
+    def unary(self) -> Node:
+        tok = self.peek()
+        if tok.kind == 'op' and tok.text in '+-':
+            self.take()
+            self.enter()
+            arg = self.unary()
+            self.depth -= 1
+            if tok.text == '+':
+                return Node(arg.kind, arg.value, arg.args, tok.pos, arg.end)
+            return Node('neg', None, (arg,), tok.pos, arg.end)
+        return self.power()
+
+    def power(self) -> Node:
+        base = self.atom()
+        tok = self.peek()
+        if tok.kind == 'op' and tok.text == '^':
+            self.take()
+            self.enter()
+            exponent = self.unary()
+            self.depth -= 1
+            return Node('^', None, (base, exponent), base.start, exponent.end)
+        return base
+
+    def atom(self) -> Node:
+        tok = self.take()
+        if tok.kind == 'num':
+            try:
+                approx = float(tok.text)
+            except (ValueError, OverflowError):
+                raise self.fail(f'malformed number {tok.text!r}', tok) from None
+            mantissa = tok.text.lower().split('e')[0].strip('0.')
+            if not math.isfinite(approx) or (mantissa and approx == 0.0) or len(tok.text) > 40:
+                raise self.fail(f'number {tok.text!r} out of range', tok)
+            value = Fraction(tok.text)
+            return Node('num', value, (), tok.pos, tok.pos + len(tok.text))
+        if tok.kind == 'name':
+            name = tok.text
+            if name in FUNCTIONS:
+                return self.call(tok)
+            if name == 't' or name in _CONSTANTS or name in self.names:
+                nxt = self.peek()
+                if nxt.kind == 'op' and nxt.text == '(':
+                    raise self.fail(f'{name!r} is not a function', tok)
+                return Node('name', name, (), tok.pos, tok.pos + len(name))
+            allowed = ', '.join(sorted({'t', *(_CONSTANTS), *self.names, *FUNCTIONS}))
+            raise self.fail(f'unknown name {name!r} (allowed: {allowed})', tok)
+        if tok.kind == 'op' and tok.text == '(':
+            self.enter()
+            inner = self.expr()
+            self.depth -= 1
+            close = self.expect(')')
+            return Node(inner.kind, inner.value, inner.args, tok.pos, close.pos + 1)
+        if tok.kind == 'end':
+            raise self.fail('unexpected end of expression', tok)
+        raise self.fail(f'unexpected {tok.text!r}', tok)
+
+    def call(self, name_tok: _Token) -> Node:
+        arity = FUNCTIONS[name_tok.text][0]
+        nxt = self.peek()
+        if nxt.kind != 'op' or nxt.text != '(':
+            raise self.fail(f'function {name_tok.text!r} needs an argument list "(...)"', nxt)
+        self.take()
+        self.enter()
+        args = [self.expr()]
+        while self.peek().kind == 'op' and self.peek().text == ',':
+            self.take()
+            args.append(self.expr())
+        self.depth -= 1
+        close = self.expect(')')
+        if len(args) != arity:
+            raise ExpressionError(
+                f'function {name_tok.text!r} takes {arity} argument(s), got {len(args)}',
+                self.text, name_tok.pos)
+        return Node('call', name_tok.text, tuple(args), name_tok.pos, close.pos + 1)
+
+
+def parse(text: str, names: Sequence[str] = ()) -> Node:
+    """
+    Parse ``text`` into a :class:`Node` tree.
+
+    :param text: the expression, e.g. ``'pi/4*(2*sin(t) + sin(2*t))'``.
+    :param names: parameter names allowed besides ``t``, ``pi`` and ``e``.
+    :returns: the tree.
+    :raises ExpressionError: on any character, token or construct outside the grammar.
+    """
+    if not isinstance(text, str):
+        raise ExpressionError(f'expression must be a string, got {type(text).__name__}', '', 0)
+    if len(text) > _MAX_LENGTH:
+        raise ExpressionError(f'expression longer than {_MAX_LENGTH} characters', text[:80],
+                              _MAX_LENGTH)
+    bad = [n for n in names if n in FUNCTIONS or n in _CONSTANTS or n == 't']
+    if bad:
+        raise GaitError(f'parameter name {bad[0]!r} clashes with a reserved name.')
+    return _Parser(text, frozenset(names)).parse()
+
+
+def to_sympy(node: Node, symbols: Mapping[str, sp.Expr] | None = None) -> sp.Expr:
+    """
+    Convert a parsed tree into a sympy expression from whitelisted constructors only.
+
+    :param node: the tree from :func:`parse`.
+    :param symbols: what each parameter name stands for (a number or a sympy symbol);
+        names missing here become real sympy symbols.
+    :returns: the sympy expression in the symbol :data:`T`.
+    """
+    symbols = dict(symbols or {})
+
+    def conv(n: Node) -> sp.Expr:
+        if n.kind == 'num':
+            frac = n.value
+            assert isinstance(frac, Fraction)
+            return sp.Rational(frac.numerator, frac.denominator)
+        if n.kind == 'name':
+            name = str(n.value)
+            if name == 't':
+                return T
+            if name in _CONSTANTS:
+                return _CONSTANTS[name][0]
+            if name not in symbols:
+                symbols[name] = sp.Symbol(name, real=True)
+            return symbols[name]
+        args = [conv(a) for a in n.args]
+        if n.kind == 'neg':
+            return -args[0]
+        if n.kind == '+':
+            return args[0] + args[1]
+        if n.kind == '-':
+            return args[0] - args[1]
+        if n.kind == '*':
+            return args[0] * args[1]
+        if n.kind == '/':
+            return args[0] / args[1]
+        if n.kind == '^':
+            return args[0] ** args[1]
+        return FUNCTIONS[str(n.value)][1](*args)
+
+    return conv(node)
+
+
+def _eval_node(node: Node, t: np.ndarray, values: Mapping[str, float]) -> np.ndarray:
+    """Evaluate the tree with numpy (used to locate the first non-finite sub-expression)."""
+    if node.kind == 'num':
+        frac = node.value
+        assert isinstance(frac, Fraction)
+        return np.full_like(t, float(frac))
+    if node.kind == 'name':
+        name = str(node.value)
+        if name == 't':
+            return t
+        if name in _CONSTANTS:
+            return np.full_like(t, _CONSTANTS[name][1])
+        return np.full_like(t, float(values[name]))
+    args = [_eval_node(a, t, values) for a in node.args]
+    with np.errstate(all='ignore'):
+        if node.kind == 'neg':
+            return -args[0]
+        if node.kind == '+':
+            return args[0] + args[1]
+        if node.kind == '-':
+            return args[0] - args[1]
+        if node.kind == '*':
+            return args[0] * args[1]
+        if node.kind == '/':
+            return args[0] / args[1]
+        if node.kind == '^':
+            return np.power(args[0], args[1])
+        return FUNCTIONS[str(node.value)][2](*args)
+
+
+def _first_nonfinite(node: Node, t: np.ndarray, values: Mapping[str, float]) -> Node | None:
+    """Return the innermost node that turns finite arguments into a non-finite value."""
+    for child in node.args:
+        found = _first_nonfinite(child, t, values)
+        if found is not None:
+            return found
+    with np.errstate(all='ignore'):
+        value = _eval_node(node, t, values)
+    if not np.all(np.isfinite(value)):
+        return node
+    return None
+
+
+def _strip_delta(expr: sp.Expr) -> sp.Expr:
+    """Drop the DiracDelta terms sympy produces when differentiating ``sign``/``abs``."""
+    return expr.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.Integer(0))
+
+
+@dataclass(frozen=True)
+class CompiledExpression:
+    """
+    A parsed expression in t with its exact first and second time derivatives.
+
+    :param text: the expression as written.
+    :param tree: the parse tree.
+    :param expr: the sympy expression (parameters substituted by their values).
+    :param derivatives: ``(expr, d expr/dt, d^2 expr/dt^2)`` as sympy expressions.
+    """
+
+    text: str
+    tree: Node
+    expr: sp.Expr
+    derivatives: tuple[sp.Expr, sp.Expr, sp.Expr]
+    _funcs: tuple[Callable[[np.ndarray], np.ndarray], ...]
+
+    def __call__(self, t: np.ndarray | float, order: int = 0) -> np.ndarray:
+        """
+        Evaluate the expression (``order`` 0) or its first/second time derivative.
+
+        :param t: times, any shape.
+        :param order: 0, 1 or 2.
+        :returns: an array of the shape of ``t``.
+        """
+        tt = np.asarray(t, dtype=float)
+        with np.errstate(all='ignore'):
+            out = self._funcs[order](tt)
+        return np.broadcast_to(np.asarray(out, dtype=float), tt.shape).copy()
+
+
+def _lambdify(expr: sp.Expr) -> Callable[[np.ndarray], np.ndarray]:
+    # lambdify prints a sympy tree (built above from whitelisted constructors) to numpy code;
+    # no user text reaches it.
+    return sp.lambdify(T, expr, modules='numpy')
+
+
+def compile_expression(text: str, values: Mapping[str, float] | None = None,
+                       check_times: np.ndarray | None = None) -> CompiledExpression:
+    """
+    Parse, check and compile one gait expression in t.
+
+    :param text: the expression.
+    :param values: parameter name -> value; these names are allowed in the text.
+    :param check_times: times at which the expression and its derivatives must be finite
+        (default: 257 points of one cycle, [0, 2*pi]).
+    :returns: the compiled expression.
+    :raises ExpressionError: on a syntax error, unknown name, or a non-finite value, with a
+        caret at the offending position.
+    """
+    values = dict(values or {})
+    for name, value in values.items():
+        if not math.isfinite(float(value)):
+            raise GaitError(f'parameter {name!r} must be finite, got {value!r}.')
+    tree = parse(text, tuple(values))
+    times = np.linspace(0.0, 2.0 * math.pi, 257) if check_times is None \
+        else np.asarray(check_times, dtype=float)
+    # Numeric check first: it locates the offending node and guards sympy against exact
+    # arithmetic on absurd numbers (such as 9^9^9).
+    bad = _first_nonfinite(tree, times, values)
+    if bad is not None:
+        with np.errstate(all='ignore'):
+            vals = _eval_node(bad, times, values)
+        k = int(np.flatnonzero(~np.isfinite(vals))[0])
+        raise ExpressionError(f'non-finite value at t = {times[k]:.6g}', text, bad.start)
+    try:
+        expr = to_sympy(tree, {k: sp.Float(float(v)) for k, v in values.items()})
+        d1 = _strip_delta(sp.diff(expr, T))
+        d2 = _strip_delta(sp.diff(d1, T))
+    except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:
+        raise ExpressionError(f'cannot differentiate ({exc})', text, 0) from None
+    for order, e in enumerate((expr, d1, d2)):
+        if e.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise ExpressionError(
+                f'{_ORDER_LABEL[order]} is not finite (simplifies to {e})', text, 0)
+    funcs = tuple(_lambdify(e) for e in (expr, d1, d2))
+    compiled = CompiledExpression(text, tree, expr, (expr, d1, d2), funcs)
+    for order in (0, 1, 2):
+        vals = compiled(times, order)
+        if not np.all(np.isfinite(vals)):
+            k = int(np.flatnonzero(~np.isfinite(vals))[0])
+            raise ExpressionError(
+                f'{_ORDER_LABEL[order]} is not finite at t = {times[k]:.6g}', text, 0)
+    return compiled

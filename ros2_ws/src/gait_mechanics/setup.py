@@ -1,0 +1,41 @@
+"""
+Install gait_mechanics: with colcon (ament_python) or with pip, no ROS needed.
+
+``pip install ros2_ws/src/gait_mechanics`` into any Python 3.11+ environment puts
+``gaitplan`` on PATH and pulls the core's dependencies; the exact versions the suite is
+tested with are pinned in ``requirements/`` (lower bounds here are the oldest tested).
+"""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'gait_mechanics'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    package_data={PACKAGE: ['py.typed']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+    ],
+    python_requires='>=3.11',
+    install_requires=[
+        'numpy>=1.26',
+        'scipy>=1.11',
+        'sympy>=1.12',
+        'matplotlib>=3.8',
+    ],
+    extras_require={'test': ['pytest>=7', 'hypothesis>=6.80']},
+    zip_safe=False,
+    maintainer='Gait suite maintainers',
+    maintainer_email='gait-suite@example.org',
+    description='Geometric-mechanics core of the gait suite (pure Python, no ROS) and gaitplan',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'gaitplan = gait_mechanics.cli:main',
+        ],
+    },
+)

@@ -28,6 +28,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
 import yaml
 
 from gait_mechanics.catalog import SYSTEM_IDS
@@ -159,12 +160,11 @@ def config_dirs() -> list[Path]:
     """
     Return the directories searched for robot files, in order.
 
-    The directories of ``$GAIT_ROBOT_CONFIG_PATH`` come first, then gait_bringup's source
-    tree when this module runs from a source checkout (``ros2_ws/src/gait_bringup/config/
-    robots``, reached through the symlink install) and the installed share directory
-    (``share/gait_bringup/config/robots`` of any prefix on ``$AMENT_PREFIX_PATH``). The list
-    is worked out once per value of the two variables (the planner resolves a robot id on
-    every request).
+    The directories of ``$GAIT_ROBOT_CONFIG_PATH`` come first, then gait_bringup's installed
+    share directory (``config/robots`` of ``get_package_share_directory('gait_bringup')``,
+    found through the ament index of ``$AMENT_PREFIX_PATH``; none when gait_bringup is not
+    installed). The list is worked out once per value of the two variables (the planner
+    resolves a robot id on every request).
     """
     return list(_config_dirs(os.environ.get(CONFIG_DIR_ENV, ''),
                              os.environ.get('AMENT_PREFIX_PATH', '')))
@@ -173,11 +173,12 @@ def config_dirs() -> list[Path]:
 @functools.lru_cache(maxsize=8)
 def _config_dirs(extra: str, prefixes: str) -> tuple[Path, ...]:
     dirs: list[Path] = [Path(entry) for entry in extra.split(os.pathsep) if entry]
-    source_tree = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
-    if source_tree.is_dir():
-        dirs.append(source_tree)
-    dirs += [Path(prefix) / 'share' / 'gait_bringup' / 'config' / 'robots'
-             for prefix in prefixes.split(os.pathsep) if prefix]
+    try:
+        share = get_package_share_directory('gait_bringup')
+    except (PackageNotFoundError, OSError):  # not installed, or no AMENT_PREFIX_PATH
+        pass
+    else:
+        dirs.append(Path(share) / 'config' / 'robots')
     return tuple(dict.fromkeys(dirs))
 
 

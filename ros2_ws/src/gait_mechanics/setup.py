@@ -3,7 +3,9 @@ Install gait_mechanics: with colcon (ament_python) or with pip, no ROS needed.
 
 ``pip install ros2_ws/src/gait_mechanics`` into any Python 3.11+ environment puts
 ``gaitplan`` on PATH and pulls the core's dependencies; the exact versions the suite is
-tested with are pinned in ``requirements/`` (lower bounds here are the oldest tested).
+tested with are pinned in ``requirements/``. The lower bounds of install_requires are the
+oldest versions the package's tests passed with (numpy 1.26.4, scipy 1.11.4, sympy 1.12.1,
+matplotlib 3.8.4, on Python 3.11).
 """
 
 from setuptools import find_packages, setup
@@ -21,12 +23,12 @@ setup(
     ],
     python_requires='>=3.11',
     install_requires=[
-        'numpy>=1.26',
-        'scipy>=1.11',
-        'sympy>=1.12',
-        'matplotlib>=3.8',
+        'numpy>=1.26.4',
+        'scipy>=1.11.4',
+        'sympy>=1.12.1',
+        'matplotlib>=3.8.4',
     ],
-    extras_require={'test': ['pytest>=7', 'hypothesis>=6.80']},
+    extras_require={'test': ['pytest>=8', 'hypothesis>=6.100']},
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',

@@ -47,7 +47,7 @@ def make_node(ignore: int) -> Any:
 
 def main() -> None:
     """Run the stand-in until Ctrl-C or SIGTERM."""
-    from gait_planner.ros import spin_node
+    from gait_common.ros import spin_node
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--ignore', type=int, default=1, help='requests never answered')

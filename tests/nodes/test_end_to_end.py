@@ -582,7 +582,7 @@ def test_execute_record_checks_the_recorder_before_the_goal(spawn, ros_domain_id
     ``gaitctl execute --record DIR``: a bag that cannot be created fails the command before
     any goal is sent (nothing moves); a good DIR records the execution.
     """
-    from gait_executor.bag import BagReader
+    from gait_experiments.bag import BagReader
 
     suite = _up(spawn, 'sim_vi_snakeboard')
     probe = Probe(rclpy_context)

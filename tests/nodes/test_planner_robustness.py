@@ -29,7 +29,7 @@ def _odom(stamp, x=0.0, y=0.0, yaw=0.0):
 
 
 def test_odometry_of_another_fiber_or_not_finite_is_dropped_not_raised():
-    from gait_planner.lie import group_by_name
+    from gait_mechanics.lie import group_by_name
     from gait_planner.planner_node_action import OdomHistory
 
     history = OdomHistory()
@@ -169,7 +169,7 @@ def test_allowed_robot_dirs_lets_requests_name_files_there_only(rclpy_context, t
     from rclpy.parameter import Parameter
 
     from gait_planner.planner_node import PlannerNode
-    from gait_planner.robot_config import load_robot
+    from gait_common.robot_config import load_robot
 
     allowed = tmp_path / 'robots'
     allowed.mkdir()

@@ -14,7 +14,7 @@ file's path; the nodes get a path as its absolute path, so they load that very f
 
 from pathlib import Path
 
-from gait_planner.robot_config import is_robot_path, load_robot
+from gait_common.robot_config import is_robot_path, load_robot
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration

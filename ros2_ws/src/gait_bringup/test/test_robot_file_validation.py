@@ -1,5 +1,5 @@
 """
-Robot files checked against their system and read safely (gait_planner.robot_config).
+Robot files checked against their system and read safely (gait_common.robot_config).
 
 The base variables, parameters and parameter set must be the system's, the numbers finite and
 in range; hostile files (billion laughs, binary, deep nesting, oversized) are refused in one
@@ -15,7 +15,7 @@ import re
 import subprocess
 import sys
 
-from gait_planner.robot_config import (
+from gait_common.robot_config import (
     brief, load_robot, MAX_FILE_BYTES, MAX_NODES, parse_robot, read_yaml, RobotConfigError)
 from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
@@ -173,7 +173,7 @@ def test_billion_laughs_is_refused_at_once_in_bounded_memory(tmp_path):
     assert len(path.read_bytes()) < 500
     code = ('import resource, sys\n'
             'resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))\n'
-            'from gait_planner.robot_config import load_robot, RobotConfigError\n'
+            'from gait_common.robot_config import load_robot, RobotConfigError\n'
             'try:\n    load_robot(sys.argv[1])\n'
             'except RobotConfigError as exc:\n    print(exc)\n')
     result = subprocess.run([sys.executable, '-c', code, str(path)], capture_output=True,

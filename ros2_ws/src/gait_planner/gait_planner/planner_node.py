@@ -26,7 +26,7 @@ from gait_interfaces.srv import ListGaits, PlanGait
 from gait_planner import planning
 from gait_planner.planner_node_msgs import (
     gait_info_msg, path_msg, prediction_msg, request_from_msg, trajectory_msg)
-from gait_planner.ros import SERVICE_QOS, spin_node, survive
+from gait_common.ros import SERVICE_QOS, spin_node, survive
 from nav_msgs.msg import Path
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rcl_interfaces.msg import FloatingPointRange

@@ -17,19 +17,18 @@ import threading
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from gait_common.names import LINK_STATUS_NAME
+from gait_common.text import clip as text_clip
 
 __all__ = ['LINK_STATUS_NAME', 'LinkWatch', 'clip', 'link_problem']
 
-#: ``DiagnosticStatus.name`` of the serial bridge's link status.
-LINK_STATUS_NAME = 'servo_bridge: serial link'
 #: Longest text quoted from a diagnostic in a message.
 MAX_TEXT = 200
 
 
 def clip(text: str, limit: int = MAX_TEXT) -> str:
-    """Return ``text`` on one line, elided to ``limit`` characters."""
-    text = ' '.join(str(text).split())
-    return text if len(text) <= limit else text[:limit - 3] + '...'
+    """Return ``text`` on one line, elided to ``limit`` characters (MAX_TEXT by default)."""
+    return text_clip(text, limit)
 
 
 def link_problem(status: DiagnosticStatus) -> str:

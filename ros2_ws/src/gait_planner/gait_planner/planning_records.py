@@ -12,6 +12,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from gait_common.text import ECHO_LIMIT, elide
+
 __all__ = [
     'ECHO_LIMIT',
     'MESSAGE_LIMIT',
@@ -25,26 +27,10 @@ __all__ = [
     'elide',
 ]
 
-#: Characters of request text a message quotes (longer text is elided in the middle).
-ECHO_LIMIT = 64
 #: Characters of a whole message the planner answers with (longer ones are elided).
 MESSAGE_LIMIT = 2000
 
 
-def elide(text: object, limit: int = ECHO_LIMIT, *, quote: bool = True) -> str:
-    """
-    Return ``text`` fit for a message: quoted (its repr) or as it is, capped near ``limit``.
-
-    Longer text keeps its head and its tail around ``...`` and says how long it was, so a
-    message never carries unbounded input (a 1 MB gait name, a file's content).
-    """
-    text = str(text)
-    if len(text) <= limit:
-        return repr(text) if quote else text
-    head, tail = text[:max(1, limit * 2 // 3)], text[-max(1, limit // 3):]
-    if quote:
-        return f'{head!r}...{tail!r} ({len(text)} characters)'
-    return f'{head} ... {tail} ({len(text)} characters)'
 
 
 class PlanError(ValueError):

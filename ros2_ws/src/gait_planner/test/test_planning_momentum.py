@@ -1,7 +1,7 @@
 """
 Plans that start from the momentum left by the previous motion (no ROS).
 
-Reference: the full constrained Lagrange-d'Alembert dynamics of gait_planner.full_dynamics
+Reference: the full constrained Lagrange-d'Alembert dynamics of gait_mechanics.full_dynamics
 (inertial coordinates, no reduction, no momentum variable), integrated with DOP853 through
 two plans executed one after the other with a hold between them; the second plan is made
 from the state the full simulation measures (joint positions and the body velocity xi, as
@@ -14,11 +14,11 @@ import itertools
 import math
 
 from gait_planner import planning as P  # noqa: N812
-from gait_planner.catalog import get_description
-from gait_planner.full_dynamics import build_full_dynamics
-from gait_planner.model import load_model
-from gait_planner.robot_config import load_robot
-from gait_planner.simulate import momentum_from_velocity
+from gait_mechanics.catalog import get_description
+from gait_mechanics.full_dynamics import build_full_dynamics
+from gait_mechanics.model import load_model
+from gait_common.robot_config import load_robot
+from gait_mechanics.simulate import momentum_from_velocity
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp

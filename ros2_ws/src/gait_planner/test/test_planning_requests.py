@@ -10,7 +10,7 @@ from pathlib import Path
 import warnings
 
 from gait_planner import planning as P  # noqa: N812
-from gait_planner.robot_config import load_robot
+from gait_common.robot_config import load_robot
 import pytest
 
 SECRET = 'hunter2-top-secret-line'
@@ -153,7 +153,7 @@ def test_a_goal_may_name_the_id_of_the_nodes_robot_file(robot_dirs):
 def test_building_the_vi_snakeboard_kinematic_loops_warns_nothing():
     # PK_phi3 made scipy's fsolve print "The iteration is not making good progress" at every
     # planner start (asked for a step tolerance below the legs' integration accuracy).
-    from gait_planner.gaits import library_gaits
+    from gait_mechanics.gaits import library_gaits
 
     with warnings.catch_warnings():
         warnings.simplefilter('error')

@@ -110,7 +110,7 @@ def _start_recorder(node: Any, output: str, deadline: float) -> subprocess.Popen
         stderr) or does not subscribe in time; nothing was sent to the robot then.
     """
     from gait_bringup.gaitctl.up import recorder_command
-    from gait_executor.recorder import DEFAULT_TOPICS
+    from gait_experiments.recorder import DEFAULT_TOPICS
 
     name = f'gaitctl_execute_recorder_{os.getpid()}'
     argv = [*recorder_command(output), '-r', f'__node:={name}']
@@ -137,8 +137,8 @@ def _start_recorder(node: Any, output: str, deadline: float) -> subprocess.Popen
 
 def _recording(node: Any, name: str, topics: tuple[str, ...]) -> bool:
     """Return True once the recorder ``name`` subscribes to every suite topic on the graph."""
-    from gait_executor.bag import BagError
-    from gait_executor.recorder import import_message_class
+    from gait_experiments.bag import BagError
+    from gait_experiments.recorder import import_message_class
     from rclpy.node import NodeNameNonExistentError
 
     try:

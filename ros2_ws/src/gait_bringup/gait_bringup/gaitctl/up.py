@@ -28,7 +28,7 @@ import time
 from typing import Any
 
 from gait_bringup.gaitctl._ros import find_executable, GaitctlError, ros_node
-from gait_planner.robot_config import is_robot_path, load_robot, RobotConfigError
+from gait_common.robot_config import is_robot_path, load_robot, RobotConfigError
 from servo_bridge.hardware_config import HardwareConfigError, parse_hardware
 
 __all__ = ['DISCOVERY_WAIT', 'SUITE_NODES', 'SUITE_TOPICS', 'recorder_command', 'register',
@@ -176,9 +176,9 @@ def _suite_entities(node: Any) -> list[str]:
 
 def recorder_command(output: str, robot_config: Any = None) -> list[str]:
     """Return the argv of a recorder_node writing the suite topics to ``output``."""
-    from gait_executor.recorder import recorder_argv
+    from gait_experiments.recorder import recorder_argv
 
-    exe = find_executable('gait_executor', 'recorder_node')
+    exe = find_executable('gait_experiments', 'recorder_node')
     return [str(exe), *recorder_argv(output, robot_config=robot_config)]
 
 

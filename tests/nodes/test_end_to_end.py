@@ -501,6 +501,8 @@ def test_execute_ends_naming_the_node_when_the_executor_the_bridge_or_the_planne
         end = _sec(traj.header.stamp) + t[-1]
         wait_until(lambda: time.time() > end + 0.5, 20, what='the trajectory to be over')
         ros_process('gait_executor', 'executor_node', *robot)
+        n = len(probe.states)
+        wait_until(lambda: len(probe.states) > n + 2, 30, what="the new executor's ~/state")
         # The bridge dies: the goal aborts, naming it, and the executor holds.
         out = run_and_kill('KD_phi2', bridge)
         assert 'the bridge /mock_bridge is gone' in out, out

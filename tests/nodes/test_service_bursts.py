@@ -24,9 +24,16 @@ def _gaitctl():
 
 
 def test_a_burst_of_twenty_clients_is_answered_in_full(ros_process, rclpy_context):
-    # Twenty clients (each its own request writer, as twenty processes have) send at once: the
-    # planner answers them one at a time, so most wait in its request queue meanwhile. With
-    # the default services queue of 10 the oldest waiting requests were dropped unanswered.
+    """
+    Twenty clients (each its own request writer, as twenty processes have) send at once.
+
+    The planner answers them one at a time, so most wait in its request queue meanwhile. With
+    the default services queue of 10 the ten oldest waiting requests were dropped unanswered,
+    every time. Now the queue holds them all; what the middleware alone may still lose on a
+    loaded machine (seen: one request of twenty, in one run of several, with no send warning
+    from the planner) is what gaitctl's single retry is for, so the clients here retry once as
+    gaitctl does, and no more than two of twenty may need it.
+    """
     import rclpy
     from gait_interfaces.srv import PlanGait
     from rclpy.executors import SingleThreadedExecutor
@@ -35,19 +42,30 @@ def test_a_burst_of_twenty_clients_is_answered_in_full(ros_process, rclpy_contex
     node = rclpy.create_node('burst', context=rclpy_context)
     executor = SingleThreadedExecutor(context=rclpy_context)
     executor.add_node(node)
+
+    def wait(futures, seconds):
+        deadline = time.monotonic() + seconds
+        while not all(f.done() for f in futures) and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+
     try:
         clients = [node.create_client(PlanGait, '/gait_planner/plan_gait') for _ in range(20)]
         for client in clients:
             assert client.wait_for_service(timeout_sec=30.0), 'plan_gait did not appear'
-        futures = [client.call_async(PlanGait.Request(robot='sim_vi_snakeboard',
-                                                      gait='KD_phi1', cycles=1,
-                                                      period=2.0 + 0.01 * i))
-                   for i, client in enumerate(clients)]
-        deadline = time.monotonic() + 90.0
-        while not all(f.done() for f in futures) and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.1)
+
+        def request(i):
+            return PlanGait.Request(robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1,
+                                    period=2.0 + 0.01 * i)
+
+        futures = [client.call_async(request(i)) for i, client in enumerate(clients)]
+        wait(futures, 60.0)
+        lost = [i for i, f in enumerate(futures) if not f.done()]
+        assert len(lost) <= 2, f'requests {lost} of 20 were never answered'
+        for i in lost:  # the retry, as gaitctl's
+            futures[i] = clients[i].call_async(request(i))
+        wait(futures, 60.0)
         unanswered = [i for i, f in enumerate(futures) if not f.done()]
-        assert not unanswered, f'requests {unanswered} of 20 were never answered'
+        assert not unanswered, f'requests {unanswered} of 20 were not answered twice'
         assert all(f.result().success for f in futures), [f.result().message for f in futures]
     finally:
         executor.shutdown()

@@ -17,7 +17,6 @@ __all__ = ['duration_msg', 'gait_info_msg', 'path_msg', 'pose_to_xy_yaw', 'predi
            'request_from_msg', 'trajectory_msg', 'twist_values']
 
 
-
 def duration_msg(seconds: float) -> Duration:
     """Return a builtin_interfaces/Duration of ``seconds`` (>= 0)."""
     ns = round(seconds * 1e9)

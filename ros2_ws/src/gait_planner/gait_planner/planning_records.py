@@ -31,8 +31,6 @@ __all__ = [
 MESSAGE_LIMIT = 2000
 
 
-
-
 class PlanError(ValueError):
     """A plan request is invalid or cannot be planned (the message says why)."""
 

@@ -41,7 +41,7 @@ SUITE_NODES: tuple[str, ...] = ('gait_planner', 'gait_executor', 'mock_bridge', 
 #: Topics that only one suite on a domain may publish.
 SUITE_TOPICS: tuple[str, ...] = ('/odom',)
 #: Seconds gaitctl up waits for DDS discovery of another suite (it stops at the first found).
-DISCOVERY_WAIT = 2.0
+DISCOVERY_WAIT = 3.0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -2,7 +2,7 @@
 Catalog systems against the errata's default-parameter table and the thesis' gaits.
 
 The defaults are typed from the table "Default parameters of the catalog" of
-../shared/notes/errata.md; the gaits come from the gait library (typed from the thesis'
+docs/errata.md; the gaits come from the gait library (typed from the thesis'
 tables), which must fit inside each system's mechanical joint limits.
 """
 

@@ -2,15 +2,14 @@
 The gait library: every entry is well formed and every thesis claim holds.
 
 A claim that does not hold must be documented: the entry's ``expected`` names the erratum of
-/work/shared/notes/errata.md (or the finding) that explains it, and the test checks that it
-indeed fails the way the erratum says.
+docs/errata.md (or the finding) that explains it, and the test checks that the gait indeed
+behaves the way the erratum says (each cited erratum has its behaviour check here).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 import math
-from pathlib import Path
 import re
 from typing import Any
 
@@ -23,7 +22,22 @@ from gait_planner.gaits import claim_verdict, get_gait, get_spec, library_gaits
 from gait_planner.simulate import simulate
 
 LIBRARY = [(sid, spec.name) for sid in SYSTEM_IDS for spec in library_gaits(sid)]
-ERRATA = Path('/work/shared/notes/errata.md')
+
+
+def _erratum_7(result: Any) -> bool:
+    """Erratum 7: the printed Table 7.4 phi2/phi3 rotate about x only (body frame)."""
+    zeta = result.zeta
+    return bool(abs(zeta[0]) > 0.1 and np.max(np.abs(zeta[1:])) < 1e-9)
+
+
+def _erratum_19(result: Any) -> bool:
+    """Erratum 19: the printed KD phi3 moves along y only and does not rotate."""
+    zeta = result.zeta
+    return bool(abs(zeta[1]) > 0.1 and abs(zeta[0]) < 1e-9 and abs(zeta[2]) < 1e-9)
+
+
+#: The behaviour each erratum (docs/errata.md) cited by a documented failure predicts.
+ERRATUM_BEHAVIOUR: dict[str, Callable[[Any], bool]] = {'7': _erratum_7, '19': _erratum_19}
 
 
 def test_every_system_has_gaits_with_unique_names() -> None:
@@ -75,25 +89,17 @@ def test_thesis_claim(one_cycle: dict[tuple[str, str], Any], sid: str, name: str
     if spec.expected == 'holds':
         assert holds, f'{sid} {name}: {detail}'
         return
-    # A documented failure: it must cite an erratum that exists, and fail.
-    items = re.findall(r'erratum (\d+)', spec.expected)
-    text = ERRATA.read_text() if ERRATA.exists() else ''
-    for item in items:
-        assert re.search(rf'^\s*{item}\. ', text, flags=re.M), item
+    # A documented failure: it fails, and behaves as each erratum it cites predicts.
     assert not holds, f'{sid} {name} was expected to fail ({spec.expected}) but {detail}'
+    for item in re.findall(r'erratum (\d+)', spec.expected):
+        assert item in ERRATUM_BEHAVIOUR, f'{sid} {name}: no behaviour check of erratum {item}'
+        assert ERRATUM_BEHAVIOUR[item](result), f'{sid} {name}: not as erratum {item} says'
 
 
-def test_erratum_7_printed_rr_gaits_rotate_about_x(
-        one_cycle: dict[tuple[str, str], Any]) -> None:
-    for name in ('phi2_printed', 'phi3_printed'):
-        zeta = one_cycle[('rr_pivot', name)].zeta
-        assert abs(zeta[0]) > 0.1 and np.max(np.abs(zeta[1:])) < 1e-9
-
-
-def test_erratum_19_printed_vi_kd3_moves_along_y(
-        one_cycle: dict[tuple[str, str], Any]) -> None:
-    zeta = one_cycle[('vi_snakeboard', 'KD_phi3_printed')].zeta
-    assert abs(zeta[1]) > 0.1 and abs(zeta[0]) < 1e-9 and abs(zeta[2]) < 1e-9
+def test_each_erratum_check_covers_a_library_gait() -> None:
+    cited = {item for sid, name in LIBRARY
+             for item in re.findall(r'erratum (\d+)', get_spec(sid, name).expected)}
+    assert cited == set(ERRATUM_BEHAVIOUR)
 
 
 def test_floating_snake_gaits_rotate_clockwise(

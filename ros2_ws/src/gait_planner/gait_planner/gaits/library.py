@@ -7,7 +7,7 @@ it is a *reconstruction*: a gait the text does not give (the polygons whose vert
 only in figures, the empty Tables 7.13 and 9.1, the Essboard gait of Fig. 8.10), designed by
 the thesis' own rules (Section 6.2.1: same-signed regions, odd/even symmetry lines,
 figure-eights) for the same stated purpose. Garbled entries follow
-/work/shared/notes/errata.md (items cited per entry).
+docs/errata.md (items cited per entry).
 
 Claims are checked by :func:`claim_verdict` on a simulation result: the claimed direction
 must dominate the motion (``measure`` 'net' = group coordinates after the cycles, 'zeta' =

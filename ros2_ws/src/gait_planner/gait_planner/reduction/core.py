@@ -1,7 +1,7 @@
 """
 The reduction pipeline: from a description to the reduced equations (Chapters 3-5).
 
-:func:`reduce` follows ../shared/design/reduction.md:
+:func:`reduce` goes through these steps:
 
 1. reduced mass matrix ``M~ = [[I, IA], [IA^T, m]]`` at g = e (eq. 3.18);
 2. reduced constraints ``omega_xi xi + omega_r r_dot = 0`` (eq. 4.5);

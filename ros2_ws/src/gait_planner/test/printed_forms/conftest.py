@@ -2,7 +2,7 @@
 Shared fixtures of the printed-closed-form tests (one test module per catalog system).
 
 The reference closed forms themselves are typed from the dissertation (with the corrections of
-../shared/notes/errata.md) inside each test module; this file only provides the machinery to
+docs/errata.md) inside each test module; this file only provides the machinery to
 derive each system once per session and to evaluate the derived sympy objects numerically.
 """
 

@@ -65,8 +65,35 @@ FUNCTIONS: dict[str, tuple[int, Callable[..., sp.Expr], Callable[..., np.ndarray
 
 _CONSTANTS: dict[str, tuple[sp.Expr, float]] = {'pi': (sp.pi, math.pi), 'e': (sp.E, math.e)}
 _MAX_LENGTH = 2000
+#: Deepest nesting: each parenthesis, function call, sign and exponent opens a level.
 _MAX_DEPTH = 100
+#: Characters of the expression an error message shows (a window around the position).
+_SHOW = 72
 _ORDER_LABEL = ('value', 'first time derivative', 'second time derivative')
+#: Samples per check interval of the pole search, and the growth of |f| between a zoom to
+#: 1e-7 and one to the float resolution of t that marks a pole (a smooth peak gives ~1).
+_POLE_SAMPLES = 4097
+_POLE_GROWTH = 1e3
+
+
+def _window(text: str, position: int) -> tuple[str, int]:
+    """Return the part of ``text`` a message shows around ``position``, and its caret column."""
+    if len(text) <= _SHOW:
+        return text, position
+    lo = max(0, min(position - _SHOW // 2, len(text) - _SHOW))
+    shown, column = text[lo:lo + _SHOW], position - lo
+    if lo > 0:
+        shown, column = '...' + shown, column + 3
+    if lo + _SHOW < len(text):
+        shown += '...'
+    return shown, column
+
+
+def _quote(text: str) -> str:
+    """Return ``text`` quoted for a message, elided when long (with its length)."""
+    if len(text) <= _SHOW:
+        return repr(text)
+    return f'{text[:_SHOW // 2]!r}... ({len(text)} characters)'
 
 
 class ExpressionError(GaitError):
@@ -82,10 +109,10 @@ class ExpressionError(GaitError):
         """
         self.text = text
         self.position = max(0, min(position, len(text)))
-        shown = text.replace('\n', ' ').replace('\t', ' ')
+        shown, column = _window(text.replace('\n', ' ').replace('\t', ' '), self.position)
         super().__init__(
-            f'{message} at position {self.position} of expression {text!r}.\n'
-            f'    {shown}\n    {" " * self.position}^')
+            f'{message} at position {self.position} of expression {_quote(text)}.\n'
+            f'    {shown}\n    {" " * column}^')
 
 
 @dataclass(frozen=True)
@@ -199,19 +226,20 @@ class _Parser:
             raise self.fail(f'unexpected {tok.text!r}', tok)
         return node
 
-    def enter(self) -> None:
+    def enter(self, tok: _Token) -> None:
+        """Open a nesting level at ``tok`` (a parenthesis, function call, sign or exponent)."""
         self.depth += 1
         if self.depth > _MAX_DEPTH:
-            raise self.fail(f'expression nested deeper than {_MAX_DEPTH} levels')
+            raise self.fail(f'expression nested too deep: level {self.depth} opens here, the '
+                            f'limit is {_MAX_DEPTH} levels (each parenthesis, function call, '
+                            'sign and exponent opens one)', tok)
 
     def expr(self) -> Node:
-        self.enter()
         node = self.term()
         while self.peek().kind == 'op' and self.peek().text in '+-':
             op = self.take().text
             rhs = self.term()
             node = Node(op, None, (node, rhs), node.start, rhs.end)
-        self.depth -= 1
         return node
 
     def term(self) -> Node:
@@ -226,7 +254,7 @@ class _Parser:
         tok = self.peek()
         if tok.kind == 'op' and tok.text in '+-':
             self.take()
-            self.enter()
+            self.enter(tok)
             arg = self.unary()
             self.depth -= 1
             if tok.text == '+':
@@ -239,7 +267,7 @@ class _Parser:
         tok = self.peek()
         if tok.kind == 'op' and tok.text == '^':
             self.take()
-            self.enter()
+            self.enter(tok)
             exponent = self.unary()
             self.depth -= 1
             return Node('^', None, (base, exponent), base.start, exponent.end)
@@ -269,7 +297,7 @@ class _Parser:
             allowed = ', '.join(sorted({'t', *(_CONSTANTS), *self.names, *FUNCTIONS}))
             raise self.fail(f'unknown name {name!r} (allowed: {allowed})', tok)
         if tok.kind == 'op' and tok.text == '(':
-            self.enter()
+            self.enter(tok)
             inner = self.expr()
             self.depth -= 1
             close = self.expect(')')
@@ -284,7 +312,7 @@ class _Parser:
         if nxt.kind != 'op' or nxt.text != '(':
             raise self.fail(f'function {name_tok.text!r} needs an argument list "(...)"', nxt)
         self.take()
-        self.enter()
+        self.enter(name_tok)
         args = [self.expr()]
         while self.peek().kind == 'op' and self.peek().text == ',':
             self.take()
@@ -310,8 +338,8 @@ def parse(text: str, names: Sequence[str] = ()) -> Node:
     if not isinstance(text, str):
         raise ExpressionError(f'expression must be a string, got {type(text).__name__}', '', 0)
     if len(text) > _MAX_LENGTH:
-        raise ExpressionError(f'expression longer than {_MAX_LENGTH} characters', text[:80],
-                              _MAX_LENGTH)
+        raise ExpressionError(f'expression too long: {len(text)} characters, the limit is '
+                              f'{_MAX_LENGTH}, exceeded', text, _MAX_LENGTH)
     bad = [n for n in names if n in FUNCTIONS or n in _CONSTANTS or n == 't']
     if bad:
         raise GaitError(f'parameter name {bad[0]!r} clashes with a reserved name.')
@@ -404,6 +432,52 @@ def _first_nonfinite(node: Node, t: np.ndarray, values: Mapping[str, float]) -> 
     return None
 
 
+def _pole(fn: Callable[[np.ndarray], np.ndarray], lo: float, hi: float) -> float | None:
+    """
+    Return a time in [lo, hi] where ``|fn|`` grows without bound (a pole), or None.
+
+    Finite samples do not show a pole between them (``tan(t)`` is finite at every float), so
+    ``|fn|`` is sampled densely and, around each local maximum, a ternary search zooms in to
+    the float resolution of t. A maximum that still grows by more than ``_POLE_GROWTH`` from a
+    bracket of 1e-7 to the last one, and ends that much above the typical sample, is a pole; a
+    smooth peak (however narrow) stops growing at once.
+    """
+    t = np.linspace(lo, hi, _POLE_SAMPLES)
+    with np.errstate(all='ignore'):
+        v = np.abs(fn(t))
+    if not np.all(np.isfinite(v)):
+        return float(t[np.flatnonzero(~np.isfinite(v))[0]])
+    n = t.size
+    up = np.concatenate([[True], v[1:] > v[:-1]])
+    down = np.concatenate([v[:-1] >= v[1:], [True]])
+    peaks = np.flatnonzero(up & down)
+    if n < 3 or not peaks.size:
+        return None
+    a, b = t[np.maximum(peaks - 1, 0)], t[np.minimum(peaks + 1, n - 1)]
+    coarse = np.full(peaks.size, np.nan)
+    best = v[peaks]
+    for _ in range(100):
+        m1, m2 = a + (b - a) / 3.0, b - (b - a) / 3.0
+        with np.errstate(all='ignore'):
+            f1, f2 = np.abs(fn(m1)), np.abs(fn(m2))
+        bad = ~(np.isfinite(f1) & np.isfinite(f2))
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            return float(m1[k] if not np.isfinite(f1[k]) else m2[k])
+        best = np.maximum(f1, f2)
+        left = f1 < f2
+        a, b = np.where(left, m1, a), np.where(left, b, m2)
+        narrow = np.isnan(coarse) & (b - a < 1e-7 * (1.0 + np.abs(a)))
+        coarse[narrow] = best[narrow]
+    with np.errstate(all='ignore'):
+        growth = best / np.maximum(coarse, np.finfo(float).tiny)
+    # Growing, and far above the typical sample: rounding noise near a zero also "grows"
+    # (the sample grid may hold the float nearest to the pole, so not above every sample).
+    large = (best > _POLE_GROWTH * float(np.median(v))) & (best > 1e-6 * float(np.max(v)))
+    hits = np.flatnonzero((growth > _POLE_GROWTH) & large)
+    return None if not hits.size else float(0.5 * (a[hits[0]] + b[hits[0]]))
+
+
 def _strip_delta(expr: sp.Expr) -> sp.Expr:
     """Drop the DiracDelta terms sympy produces when differentiating ``sign``/``abs``."""
     return expr.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.Integer(0))
@@ -456,8 +530,9 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
     :param check_times: times at which the expression and its derivatives must be finite
         (default: 257 points of one cycle, [0, 2*pi]).
     :returns: the compiled expression.
-    :raises ExpressionError: on a syntax error, unknown name, or a non-finite value, with a
-        caret at the offending position.
+    :raises ExpressionError: on a syntax error, unknown name, a non-finite value or a pole (an
+        unbounded value or derivative between the check times), with a caret at the offending
+        position.
     """
     values = dict(values or {})
     for name, value in values.items():
@@ -482,8 +557,10 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
         raise ExpressionError(f'cannot differentiate ({exc})', text, 0) from None
     for order, e in enumerate((expr, d1, d2)):
         if e.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            form = str(e)
+            form = form if len(form) <= _SHOW else form[:_SHOW] + '...'
             raise ExpressionError(
-                f'{_ORDER_LABEL[order]} is not finite (simplifies to {e})', text, 0)
+                f'{_ORDER_LABEL[order]} is not finite (simplifies to {form})', text, 0)
     funcs = tuple(_lambdify(e) for e in (expr, d1, d2))
     compiled = CompiledExpression(text, tree, expr, (expr, d1, d2), funcs)
     for order in (0, 1, 2):
@@ -492,4 +569,11 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
             k = int(np.flatnonzero(~np.isfinite(vals))[0])
             raise ExpressionError(
                 f'{_ORDER_LABEL[order]} is not finite at t = {times[k]:.6g}', text, 0)
+    if times.size > 1:
+        lo, hi = float(np.min(times)), float(np.max(times))
+        for order in (0, 1, 2):
+            where = _pole(lambda tt, k=order: compiled(tt, k), lo, hi)
+            if where is not None:
+                raise ExpressionError(f'{_ORDER_LABEL[order]} is unbounded near t = {where:.6g} '
+                                      '(a pole)', text, 0)
     return compiled

@@ -91,7 +91,7 @@ class CompiledModel:
             raise ModelError(f'{self.system_id} ({self.system_type}) has no {name!r}.')
         rs, shape = self._split(r)
         with np.errstate(all='ignore'):
-            out = fn(*rs, *self.parameters.values())
+            out = fn(*rs, *_arguments(self.parameters))
         return np.asarray(out, dtype=float), shape
 
     def _has(self, name: str) -> bool:
@@ -317,13 +317,26 @@ def _meta(model: Any) -> dict[str, Any]:
     }
 
 
+def _cache_error(path: Path, err: OSError) -> ModelError:
+    reason = err.strerror or type(err).__name__
+    return ModelError(f'cannot write the model cache in {str(path.parent)!r}: {reason}; set '
+                      'GAIT_PLANNER_CACHE to a writable directory.')
+
+
 def _build(desc: Any, key: str, path: Path) -> types.ModuleType:
     from gait_planner.codegen import generate_source
     from gait_planner.reduction import reduce
 
+    try:  # before the derivation: an unusable cache directory fails at once
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise _cache_error(path, err) from err
     reduced = reduce(desc)
     source = generate_source(reduced, key=key, meta=_meta(reduced))
-    cache.store_entry(path, source)
+    try:
+        cache.store_entry(path, source)
+    except OSError as err:
+        raise _cache_error(path, err) from err
     cache.prune_entries(path.parent, path.stem.rsplit('-', 1)[0], path)
     module = cache.load_entry(path, key)
     if module is None:
@@ -331,16 +344,54 @@ def _build(desc: Any, key: str, path: Path) -> types.ModuleType:
     return module
 
 
-def _residual_vanishes(module: types.ModuleType, m: int, values: list[float]) -> bool | None:
+def _arguments(values: Mapping[str, float]) -> list[np.float64]:
+    """
+    Return the parameter values as the generated functions' trailing arguments.
+
+    numpy scalars, not Python floats: Python float arithmetic raises OverflowError (``L**2``
+    for L = 1e300) where numpy gives inf, which the callers' finiteness checks then report.
+    """
+    return [np.float64(v) for v in values.values()]
+
+
+def _sample_shapes(m: int) -> np.ndarray:
+    """Return 64 fixed pseudo-random shapes (m, 64) for the checks at instantiation."""
+    return np.random.default_rng(2024).uniform(-np.pi, np.pi, (m, 64))
+
+
+def _check_range(module: types.ModuleType, m: int, values: Mapping[str, float],
+                 params: Mapping[str, float] | None, parameter_set: str | None) -> None:
+    """
+    Refuse parameter values whose equations leave the floating-point range.
+
+    :raises ModelError: when A is not finite (or everything is singular) at every sample
+        shape, as for L = 1e300 (overflow) or 1e-300 (underflow to a zero determinant).
+    """
+    with np.errstate(all='ignore'):
+        parts = np.asarray(module.A_parts(*_sample_shapes(m), *_arguments(values)), float)
+    parts = parts.reshape(parts.shape[0], -1)
+    if np.any(np.all(np.isfinite(parts), axis=0) & (parts[1] > 0) & (parts[0] != 0)):
+        return
+    sid = module.META['system_id']
+    given = [f'{k}={float(v):g}' for k, v in (params or {}).items()]
+    if parameter_set:
+        given.insert(0, f'parameter set {parameter_set!r}')
+    raise ModelError(f'{sid}: the parameter values ({", ".join(given) or "defaults"}) take its '
+                     'equations out of the floating-point range (no shape evaluates to finite '
+                     'numbers); use values of physical size.')
+
+
+def _residual_vanishes(module: types.ModuleType, m: int, values: Mapping[str, float]
+                       ) -> bool | None:
     """Return whether the momentum residual c vanishes at random regular shapes."""
     fn = getattr(module, 'momentum_residual', None)
     if fn is None:
         return None
-    rng = np.random.default_rng(2024)
-    r = rng.uniform(-np.pi, np.pi, (m, 64))
+    r = _sample_shapes(m)
+    args = _arguments(values)
     with np.errstate(all='ignore'):
-        den, norm2 = module.singular_parts(*r, *values)
-        c = fn(*r, *values)
+        den, norm2 = module.singular_parts(*r, *args)
+        c = fn(*r, *args)
     ok = (den * den > 1e-6 * norm2) & np.all(np.isfinite(c), axis=0)
     return bool(np.all(np.abs(c[:, ok]) <= 1e-8))
 
@@ -353,6 +404,7 @@ def _instantiate(module: types.ModuleType, params: Mapping[str, float] | None,
         sid, {p['name']: p['default'] for p in meta['parameters']},
         {p['name']: p['positive'] for p in meta['parameters']},
         meta['parameter_sets'], params, parameter_set)
+    _check_range(module, meta['m'], values, params, parameter_set)
     limits = meta['joint_limits']
     return CompiledModel(
         system_id=sid, title=meta['title'], section=meta['section'],
@@ -362,7 +414,7 @@ def _instantiate(module: types.ModuleType, params: Mapping[str, float] | None,
         system_type=meta['system_type'], l=meta['l'], m=meta['m'], k=meta['k'],
         has_momentum=meta['has_momentum'],
         joint_limits=None if limits is None else tuple(tuple(x) for x in limits),
-        integrating_factor_exact=_residual_vanishes(module, meta['m'], list(values.values())),
+        integrating_factor_exact=_residual_vanishes(module, meta['m'], values),
         meta=meta, _module=module)
 
 

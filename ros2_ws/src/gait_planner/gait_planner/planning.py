@@ -157,6 +157,12 @@ def _plan(request: PlanRequest, overrides: PlannerOverrides,
     grid = unit_grid(model, unit, None if hasattr(sim_or_key, 'net') else sim_or_key)
     s = grid.s
     t_min, binding = shortest_period(joints, grid.r_dot, grid.r_ddot)
+    if t_min > MAX_PERIOD:
+        # No allowed period respects the rate limits: stretching the period beyond the gaits'
+        # bound would check the path at absurd times (t = 1e27 s for a gait with a pole).
+        raise PlanError(f'the gait {getattr(gait, "name", "")!r} needs a period of at least '
+                        f'{t_min:.4g} s for the {binding}, more than the longest allowed '
+                        f'({MAX_PERIOD:g} s); scale it down (amplitude_scale) or smooth it.')
     notes = []
     if period_req == 0.0:
         period = target.default_period

@@ -33,6 +33,23 @@ def _plt() -> Any:
     return plt
 
 
+def _save(plt: Any, fig: Any, out: Path) -> Path:
+    """
+    Write ``fig`` to ``out`` (creating its directory) and close it.
+
+    :raises GaitError: when the file cannot be written (naming the file and the reason).
+    """
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(out, dpi=60)
+    except OSError as err:
+        raise GaitError(f'cannot write the figure {str(out)!r}: '
+                        f'{err.strerror or type(err).__name__}.') from err
+    finally:
+        plt.close(fig)
+    return out
+
+
 def winding_number(curve: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """
     Return the winding number of the closed polyline ``curve`` (2, N) about points (x, y).
@@ -168,10 +185,7 @@ def plot_functions(model: Any, gaits: list[Gait], out: str | Path, *, what: str 
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=60)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, out)
 
 
 def plot_connection(model: Any, out: str | Path, *, grid: int = 121) -> Path:
@@ -200,10 +214,7 @@ def plot_connection(model: Any, out: str | Path, *, grid: int = 121) -> Path:
                 axes[i, j].contourf(X, Y, np.clip(Z, -lim, lim), levels=21, cmap='RdBu_r')
                 axes[i, j].set_title(f'A^{i + 1}_{j + 1}')
     fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=60)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, out)
 
 
 def plot_path(model: Any, result: Any, out: str | Path, *, snapshots: int = 8) -> Path:
@@ -242,7 +253,4 @@ def plot_path(model: Any, result: Any, out: str | Path, *, snapshots: int = 8) -
     ax1.legend(loc='best', fontsize=8)
     ax1.set_title('fiber variables')
     fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=60)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, out)

@@ -167,3 +167,69 @@ def test_parse_keeps_spans() -> None:
     tree = parse('1 + sin(t)')
     assert (tree.kind, tree.start, tree.end) == ('+', 0, 10)
     assert (tree.args[1].kind, tree.args[1].start) == ('call', 4)
+
+
+# --- limits and poles ------------------------------------------------------------------
+
+def test_nesting_limit_counts_levels_and_says_which_and_where() -> None:
+    parse('(' * 100 + 't' + ')' * 100)  # 100 levels: the limit, accepted
+    parse('sin(' * 50 + '-t' + ')' * 50)
+    text = '(' * 101 + 't' + ')' * 101
+    with pytest.raises(ExpressionError) as info:
+        parse(text)
+    first = str(info.value).splitlines()[0]
+    assert 'level 101 opens here, the limit is 100 levels' in first
+    assert info.value.position == 100
+    _check_window(info.value, text)
+
+
+def test_length_limit_states_the_length_and_the_limit() -> None:
+    text = '+'.join(['sin(t)'] * 400)  # 2799 characters
+    with pytest.raises(ExpressionError) as info:
+        parse(text)
+    first = str(info.value).splitlines()[0]
+    assert f'{len(text)} characters, the limit is 2000' in first
+    assert info.value.position == 2000
+    assert len(first) < 250  # the expression is elided, not echoed
+    _check_window(info.value, text)
+
+
+def _check_window(err: ExpressionError, text: str) -> None:
+    """Check that the shown window is short and its caret under the offending character."""
+    _, shown, caret = str(err).splitlines()
+    assert len(shown) < 90
+    column = caret.index('^')
+    assert shown[column] == text[err.position]
+    assert shown[column - 8:column + 8].strip('.') in text
+
+
+def test_error_deep_in_a_long_expression_shows_a_window_around_it() -> None:
+    text = '+'.join(['sin(t)'] * 150) + ' $ 1'
+    with pytest.raises(ExpressionError, match="unexpected character") as info:
+        parse(text)
+    assert info.value.position == text.index('$')
+    _check_window(info.value, text)
+
+
+@pytest.mark.parametrize(('text', 'label', 'where'), [
+    ('0.001*tan(t)', 'value', math.pi / 2),
+    ('1/(t - 1.25)', 'value', 1.25),
+    ('log(abs(t - 2))', 'value', 2.0),
+    ('0.5*sin(t)/(cos(t) - 0.3)', 'value', math.acos(0.3)),
+    ('sqrt(abs(t - 1))', 'first time derivative', 1.0),
+    ('abs(t - 1)^1.5', 'second time derivative', 1.0),
+])
+def test_poles_between_samples_are_refused_with_their_time(text: str, label: str,
+                                                           where: float) -> None:
+    with pytest.raises(ExpressionError, match=f'{label} is unbounded near t = ') as info:
+        compile_expression(text)
+    t = float(str(info.value).split('near t = ')[1].split(' ')[0])
+    assert t == pytest.approx(where, abs=1e-4)
+
+
+@pytest.mark.parametrize('text', [
+    'tan(t/7)', '1/(2 + sin(t))', '1/(1.0001 + sin(t))', 'exp(-1000*(t - 1)^2)',
+    '0.3*sin(40*t)', 'abs(sin(t))*sign(cos(t))', 'tan(t)*0 + 1',
+])
+def test_steep_but_bounded_expressions_are_not_poles(text: str) -> None:
+    assert compile_expression(text) is not None

@@ -270,3 +270,22 @@ def test_expression_gaits_with_parameters_are_not_shared_between_parameter_sets(
     warm = P.plan_gait(request)  # after the other parameter set filled the caches
     np.testing.assert_array_equal(warm.positions, reference.positions)
     np.testing.assert_array_equal(warm.path_poses, reference.path_poses)
+
+
+def test_expression_gait_with_a_pole_is_refused_with_its_time():
+    """0.001*tan(t) is finite at every check sample: its poles used to stretch the period."""
+    with pytest.raises(P.PlanError, match=r'unbounded near t = ([0-9.]+) \(a pole\)') as info:
+        _plan(robot='sim_snakeboard', expressions=('0.001*tan(t)', '0.5*sin(t)'), cycles=1)
+    t = float(str(info.value).split('near t = ')[1].split(' ')[0])
+    assert t == pytest.approx(math.pi / 2, abs=1e-4)  # within the cycle t in [0, 2 pi]
+
+
+def test_a_gait_needing_a_period_beyond_the_longest_is_refused(monkeypatch):
+    """The default period is never stretched past MAX_PERIOD (nor checked at such times)."""
+    monkeypatch.setattr(P, 'shortest_period',
+                        lambda *_: (1234.5, 'joint1 velocity limit 20 rad/s'))
+    for period in (0.0, 5.0):
+        with pytest.raises(P.PlanError, match=r'needs a period of at least 1234 s for the '
+                                              r'joint1 velocity limit 20 rad/s, more than the '
+                                              r'longest allowed \(600 s\)'):
+            _plan(robot='sim_snakeboard', gait='KD_phi1', cycles=1, period=period)

@@ -146,9 +146,13 @@ def generate_docs(root: Path, systems: list[str] | None = None, *,
         lines += ['', '## Figures', '']
         for path in written:
             lines.append(f'- [{path.name}](figures/{path.name})')
-    root.mkdir(parents=True, exist_ok=True)
     target = root / 'gaits.md'
-    target.write_text('\n'.join(lines) + '\n')
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+        target.write_text('\n'.join(lines) + '\n')
+    except OSError as err:
+        raise GaitError(f'cannot write {str(target)!r}: '
+                        f'{err.strerror or type(err).__name__}.') from err
     return target
 
 

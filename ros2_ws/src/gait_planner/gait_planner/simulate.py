@@ -19,6 +19,7 @@ model; a gait that reaches it is rejected with the time and shape where it does.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 import itertools
@@ -284,8 +285,14 @@ def _full_dynamics(system_id: str, params: tuple[tuple[str, float], ...]) -> Any
     return build_full_dynamics(get_description(system_id), dict(params))
 
 
+#: ``progress(stage, fraction)`` of :func:`simulate`: a stage name and the fraction of it done
+#: (None when unknown).
+Progress = Callable[[str, float | None], None]
+
+
 def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
-          rtol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+          rtol: float = 1e-12, progress: Progress | None = None
+          ) -> tuple[np.ndarray, np.ndarray]:
     """Integrate the full dynamics; return (g at samples (N, nl), zeta (nl,))."""
     from scipy.integrate import solve_ivp
 
@@ -307,7 +314,9 @@ def _full(model: Any, gait: Gait, cycles: int, samples: np.ndarray,
         return np.concatenate([gd, gdd, xi])
 
     out = np.empty((samples.size, 2 * nl))
-    for lo, hi in itertools.pairwise(breaks):
+    for k, (lo, hi) in enumerate(itertools.pairwise(breaks)):
+        if progress is not None:
+            progress('full dynamics', k / (breaks.size - 1))
         sel = (samples >= lo) & (samples <= hi)
         sol = solve_ivp(rhs, (lo, hi), y, method='DOP853', rtol=rtol, atol=rtol,
                         dense_output=True)
@@ -326,7 +335,8 @@ def _sample_times(gait: Gait, cycles: int, per_cycle: int = 200) -> np.ndarray:
 
 
 def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
-             period: float | None = None, *, tol: float = 1e-11) -> SimulationResult:
+             period: float | None = None, *, tol: float = 1e-11,
+             progress: Progress | None = None) -> SimulationResult:
     """
     Simulate ``cycles`` cycles of ``gait`` from g = e at rest; return the net motion.
 
@@ -336,6 +346,8 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
     :param method: 'reduced' (Lie-group integrator) or 'full' (Lagrange-d'Alembert).
     :param period: seconds per cycle (overrides the gait's period).
     :param tol: error target of the reduced integrator (group coordinates).
+    :param progress: called as the work goes on (see :data:`Progress`), e.g. by
+        ``gaitplan simulate`` to show how far a long run is.
     :returns: a :class:`SimulationResult`.
     :raises GaitError: on bad arguments, an open gait or a gait reaching the singular set.
     """
@@ -352,6 +364,8 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
     group = model.group
     p = int(model.l - model.k) if model.has_momentum else 0
     rho0 = np.zeros(p)
+    if progress is not None:
+        progress('reduced integration', None)
     edges, run, err = _reduced(model, gait, n, tol, rho0)
     # I_GEO and I_DYN by the sixth-order Gauss quadrature on the integrator's nodes (the
     # independent quadratures of gait_planner.evaluation agree to 1e-8, see the tests).
@@ -381,7 +395,7 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
         t_s = samples
         ends_t = np.arange(1, n + 1) * float(gait.period)
         all_t = np.unique(np.concatenate([samples, ends_t]))
-        g_all, gd_all, zeta = _full(model, gait, n, all_t)
+        g_all, gd_all, zeta = _full(model, gait, n, all_t, progress=progress)
         g_s = g_all[np.searchsorted(all_t, samples)]
         gd_s = gd_all[np.searchsorted(all_t, samples)]
         per_cycle = g_all[np.searchsorted(all_t, ends_t)]
@@ -391,6 +405,8 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
         if run['rho'] is not None:
             idx = np.clip(np.searchsorted(edges, samples), 0, edges.size - 1)
             rho_s = run['rho'][:, idx]
+    if progress is not None:
+        progress(f'{method} simulation', 1.0)
     return SimulationResult(
         system=model.system_id, gait=gait.name, cycles=n, method=method,
         fiber_coordinates=tuple(model.fiber_coordinates), net=np.asarray(net),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+import re
 
 import numpy as np
 import pytest
@@ -118,3 +119,22 @@ def test_docs_table(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     text = (tmp_path / 'gaits.md').read_text()
     assert '| trikke | phi1 | purely_dynamic |' in text
     assert 'predicted net motion per cycle' in text
+
+
+def test_long_simulation_shows_progress_on_stderr_only(capsys: pytest.CaptureFixture[str],
+                                                       monkeypatch: pytest.MonkeyPatch,
+                                                       session_model_cache: Path) -> None:
+    from gait_planner.cli import simulate as verb
+
+    code, out, err = _run(capsys, 'simulate', 'snakeboard', 'KD_phi1', '--json')
+    assert code == 0 and err == ''  # a short run stays quiet
+    # Every run counts as long now: updates at each step of the full integration.
+    monkeypatch.setattr(verb.ProgressLine, 'delay', 0.0)
+    monkeypatch.setattr(verb.ProgressLine, 'interval', 0.0)
+    code, out, err = _run(capsys, 'simulate', 'snakeboard', 'KD_phi1', '--cycles', '3',
+                          '--method', 'full', '--json')
+    assert code == 0 and json.loads(out)['cycles'] == 3  # stdout: the JSON only
+    percents = [int(p) for p in re.findall(r'^simulate: full dynamics +(\d+) %, \d+ s$', err,
+                                           flags=re.M)]
+    assert len(percents) >= 3 and percents == sorted(percents) and percents[0] == 0
+    assert err.splitlines()[-1].startswith('simulate: full simulation 100 %')

@@ -5,13 +5,15 @@ Starts at the identity at rest; ``--method reduced`` integrates the reconstructi
 equations on the group, ``--method full`` the full constrained Lagrange-d'Alembert equations.
 With ``--json`` prints one object with the keys system, gait, cycles, method,
 fiber_coordinates, net, net_matrix, per_cycle, zeta, I_geo, I_dyn, rho_final, gait_type,
-min_singular_distance.
+min_singular_distance. A run longer than a second or two shows its progress on stderr.
 """
 
 from __future__ import annotations
 
 import argparse
-from typing import Any
+import sys
+import time
+from typing import Any, TextIO
 
 import numpy as np
 
@@ -19,7 +21,47 @@ from gait_planner.cli.gait_common import (
     add_gait_arguments, add_model_arguments, guarded, load, print_json, resolve_gait,
 )
 
-__all__ = ['register']
+__all__ = ['ProgressLine', 'register']
+
+
+class ProgressLine:
+    """
+    Show how far a long simulation is, on stderr (stdout keeps only the result).
+
+    Nothing is shown during the first ``delay`` seconds, so short runs stay quiet; then one
+    update at most every ``interval`` seconds: a line rewritten in place on a terminal, else a
+    new line.
+    """
+
+    #: Seconds before the first update, and between updates.
+    delay = 1.5
+    interval = 1.0
+
+    def __init__(self, stream: TextIO | None = None) -> None:
+        """Start the clock; write to ``stream`` (default: sys.stderr)."""
+        self.stream = stream if stream is not None else sys.stderr
+        self.start = time.monotonic()
+        self.last = -float('inf')
+        self.shown = False
+        self.tty = bool(getattr(self.stream, 'isatty', lambda: False)())
+
+    def __call__(self, stage: str, fraction: float | None) -> None:
+        """Report ``fraction`` (or None) of ``stage`` done."""
+        now = time.monotonic()
+        if now - self.start < self.delay or now - self.last < self.interval:
+            return
+        self.last = now
+        done = '' if fraction is None else f' {100.0 * fraction:3.0f} %'
+        text = f'simulate: {stage}{done}, {now - self.start:.0f} s'
+        self.stream.write(f'\r{text:<60}' if self.tty else text + '\n')
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        """End the in-place line (if one was shown)."""
+        if self.shown and self.tty:
+            self.stream.write('\n')
+            self.stream.flush()
 
 
 @guarded
@@ -28,7 +70,12 @@ def _run(args: argparse.Namespace) -> int:
 
     model = load(args)
     gait = resolve_gait(args, model)
-    result = simulate(model, gait, cycles=args.cycles, method=args.method)
+    progress = ProgressLine()
+    try:
+        result = simulate(model, gait, cycles=args.cycles, method=args.method,
+                          progress=progress)
+    finally:
+        progress.close()
     if args.json:
         print_json(result.to_json())
         return 0

@@ -32,6 +32,7 @@ def test_record_for_a_duration_then_info_and_analyze(
                      '--duration', '1', '--wait-subscribers', '1'])
     wait_until(lambda: not record.alive(), 30, what='gaitctl record to stop')
     assert record.popen.returncode == 0, record.output()
+    assert f'recording into {bag_dir}' in record.output()
     assert 'published 200' in traffic.output()
     with BagReader(bag_dir) as bag:
         assert bag.message_counts() == {'/traffic_0': 200}
@@ -49,12 +50,29 @@ def test_record_for_a_duration_then_info_and_analyze(
 
 
 def test_verbs_report_bad_input(tmp_path: Path) -> None:
+    from gait_executor.bag import BagWriter
+
     (tmp_path / 'junk').mkdir()
-    for args, needle in ((['bag', 'info', str(tmp_path / 'junk')], 'no metadata.yaml'),
-                         (['bag', 'recover', str(tmp_path / 'junk')], 'no .mcap file'),
-                         (['analyze', str(tmp_path / 'junk')], 'not a rosbag2 bag'),
-                         (['record', '--context', 'novalue', '-o', str(tmp_path / 'r'),
-                           '--duration', '0.1'], 'KEY=VALUE')):
+    (tmp_path / 'taken').mkdir()
+    (tmp_path / 'taken' / 'notes.txt').write_text('an earlier experiment')
+    with BagWriter(tmp_path / 'empty') as bag:  # a recording during which nothing came
+        bag.add_topic('/odom', 'nav_msgs/msg/Odometry')
+    # A bad bag or a failed recording exits 1, a bad argument 2; one line each.
+    for args, needle, code in (
+            (['bag', 'info', str(tmp_path / 'junk')], 'no metadata.yaml', 1),
+            (['bag', 'recover', str(tmp_path / 'junk')], 'no .mcap file', 1),
+            (['analyze', str(tmp_path / 'junk')], 'not a rosbag2 bag', 1),
+            (['analyze', str(tmp_path / 'empty')], 'holds no messages: nothing to analyse', 1),
+            (['record', '-o', str(tmp_path / 'taken'), '--duration', '0.1'],
+             'exists already and is not an empty directory', 1),
+            (['record', '--context', 'novalue', '-o', str(tmp_path / 'r'),
+              '--duration', '0.1'], 'KEY=VALUE', 2),
+            (['record', '-o', str(tmp_path / 'r'), '--duration', '-1'],
+             "argument --duration: must be a number of seconds in (0, 1e+09], got '-1'", 2)):
         result = gaitctl(*args)
-        assert result.returncode == 1, (args, result.stdout, result.stderr)
+        assert result.returncode == code, (args, result.stdout, result.stderr)
         assert needle in result.stderr, result.stderr
+        assert 'Traceback' not in result.stderr
+        # Nothing claims to record into a bag that was never opened.
+        assert 'recording into' not in result.stderr, result.stderr
+    assert not (tmp_path / 'r').exists()

@@ -151,10 +151,14 @@ def test_bad_arguments_are_reported(bag: tuple[Path, list[int]], tmp_path: Path)
     import subprocess
 
     path, _ = bag
-    for args, needle in (([str(path), '--topics', '/nope'], "['/nope'] not in bag"),
-                         ([str(tmp_path / 'missing')], 'not a directory'),
-                         ([str(path), '--rate', '0'], 'rate must be > 0'),
-                         ([str(path), '--remap', 'abc'], 'not of the form')):
+    # A bad bag exits 1; a bad argument is a usage error (2), found before any ROS set-up.
+    for args, needle, code in (([str(path), '--topics', '/nope'], "['/nope'] not in bag", 1),
+                               ([str(tmp_path / 'missing')], 'not a directory', 1),
+                               ([str(path), '--rate', '0'], 'rate must be in [0.001, 1000]', 2),
+                               ([str(path), '--remap', 'abc'], 'not of the form', 2),
+                               ([str(path), '--remap', '/replay_a:=bad!name'],
+                                "'bad!name' is not a valid topic name", 2)):
         result = subprocess.run([sys.executable, str(GAITCTL), 'replay', *args],
                                 capture_output=True, text=True, timeout=60, check=False)
-        assert result.returncode == 1 and needle in result.stderr, result.stderr
+        assert result.returncode == code and needle in result.stderr, result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1, result.stderr

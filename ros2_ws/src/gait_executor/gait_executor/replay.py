@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+import math
 from pathlib import Path
 import threading
 import time
@@ -24,22 +25,30 @@ from rosbags.interfaces import Qos, QosDurability, QosReliability
 
 from .bag.errors import BagError
 from .bag.reader import BagReader
+from .names import name_problem, shown
 from .recorder import import_message_class
 
-__all__ = ['Player', 'ReplaySettings', 'ReplayStats', 'parse_remaps', 'replay_qos']
+__all__ = ['Player', 'ReplaySettings', 'ReplayStats', 'check_settings', 'parse_remaps',
+           'replay_qos']
 
 
 def parse_remaps(items: Iterable[str]) -> dict[str, str]:
     """
     Parse ``from:=to`` topic remappings.
 
-    :raises BagError: When an item is not of the form ``a:=b`` with two topic names.
+    :raises BagError: When an item is not of the form ``a:=b`` with two valid topic names
+        (rclpy's rules).
     """
     out: dict[str, str] = {}
     for item in items:
         src, sep, dst = item.partition(':=')
         if not sep or not src.strip() or not dst.strip():
-            raise BagError(f'remap {item!r} is not of the form /from:=/to.')
+            raise BagError(f'remap {shown(item)} is not of the form /from:=/to.')
+        for name in (src.strip(), dst.strip()):
+            problem = name_problem(name)
+            if problem:
+                raise BagError(f'remap {shown(item)}: {shown(name)} is not a valid topic name: '
+                               f'{problem}.')
         out[src.strip()] = dst.strip()
     return out
 
@@ -98,6 +107,35 @@ class ReplayStats:
     skipped_topics: tuple[str, ...] = ()
 
 
+#: Bounds of the replay speed factor and of the /clock frequency (Hz): beyond them the
+#: deadlines and the clock period leave the range of integer nanoseconds.
+RATE_RANGE = (1e-3, 1e3)
+CLOCK_RANGE = (0.01, 1e4)
+
+
+def check_settings(settings: ReplaySettings) -> None:
+    """
+    Check the numbers of ``settings`` (not the bag).
+
+    :raises BagError: When the rate or the clock frequency is out of its range, or start,
+        delay or the subscriber count is negative or not finite.
+    """
+    lo, hi = RATE_RANGE
+    if not lo <= settings.rate <= hi:  # also refuses nan
+        raise BagError(f'rate must be in [{lo:g}, {hi:g}], got {settings.rate!r}.')
+    if not 0.0 <= settings.start < math.inf:
+        raise BagError(f'start must be >= 0 s, got {settings.start!r}.')
+    if not 0.0 <= settings.delay < math.inf:
+        raise BagError(f'delay must be >= 0 s, got {settings.delay!r}.')
+    lo, hi = CLOCK_RANGE
+    if settings.clock and not lo <= settings.clock_frequency <= hi:
+        raise BagError(f'clock_frequency must be in [{lo:g}, {hi:g}] Hz, got '
+                       f'{settings.clock_frequency!r}.')
+    if settings.wait_for_subscribers < 0:
+        raise BagError('wait_for_subscribers must be >= 0, got '
+                       f'{settings.wait_for_subscribers!r}.')
+
+
 class Player:
     """Replay a bag on a node's publishers; :meth:`play` blocks until done or stopped."""
 
@@ -105,15 +143,11 @@ class Player:
         """
         Open the bag and create one publisher per replayed topic (and ``/clock``).
 
-        :raises BagError: When the bag cannot be read, the rate is not positive, a topic or a
-            remap source is not in the bag, or ``start`` is outside the bag.
+        :raises BagError: When the bag cannot be read, a number is out of range
+            (:func:`check_settings`), a topic or a remap source is not in the bag, or
+            ``start`` is outside the bag.
         """
-        if not settings.rate > 0:
-            raise BagError(f'rate must be > 0, got {settings.rate!r}.')
-        if settings.start < 0:
-            raise BagError(f'start must be >= 0 s, got {settings.start!r}.')
-        if settings.clock and not settings.clock_frequency > 0:
-            raise BagError(f'clock_frequency must be > 0 Hz, got {settings.clock_frequency!r}.')
+        check_settings(settings)
         self.node = node
         self.settings = settings
         self.bag = BagReader(settings.bag).open()

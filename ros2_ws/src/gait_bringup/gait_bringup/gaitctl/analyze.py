@@ -8,6 +8,8 @@ from pathlib import Path
 import sys
 from typing import Any
 
+from gait_bringup.gaitctl._args import count, non_negative_seconds, seconds
+
 __all__ = ['analyze', 'format_table', 'register']
 
 
@@ -21,10 +23,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument('-o', '--out', type=Path, default=None, metavar='DIR',
                         help='output directory (default: DIR_analysis next to the bag)')
     parser.add_argument('--json', action='store_true', help='print the summary as JSON')
-    parser.add_argument('--cycles', type=int, default=None, help='number of gait cycles')
-    parser.add_argument('--period', type=float, default=None, metavar='S',
+    parser.add_argument('--cycles', type=count, default=None, help='number of gait cycles')
+    parser.add_argument('--period', type=seconds, default=None, metavar='S',
                         help='seconds per cycle')
-    parser.add_argument('--approach', type=float, default=None, metavar='S',
+    parser.add_argument('--approach', type=non_negative_seconds, default=None, metavar='S',
                         help='seconds of approach before the first cycle')
     parser.add_argument('--no-figures', action='store_true', help='skip the figures')
     parser.set_defaults(func=analyze)

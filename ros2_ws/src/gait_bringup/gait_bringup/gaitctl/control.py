@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from gait_bringup.gaitctl._args import node_name, seconds
 from gait_bringup.gaitctl._ros import call_service, GaitctlError, ros_node
 
 __all__ = ['register', 'trigger']
@@ -16,8 +17,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        ('pause', 'pause the running trajectory (hold in place)'),
                        ('resume', 'resume a paused trajectory')):
         parser = subparsers.add_parser(verb, help=text, description=text.capitalize() + '.')
-        parser.add_argument('--executor', default='/gait_executor', help='executor node name')
-        parser.add_argument('--timeout', type=float, default=5.0, help='seconds to wait')
+        parser.add_argument('--executor', type=node_name, default='/gait_executor',
+                            help='executor node name')
+        parser.add_argument('--timeout', type=seconds, default=5.0, help='seconds to wait')
         parser.set_defaults(func=trigger, service=verb)
 
 

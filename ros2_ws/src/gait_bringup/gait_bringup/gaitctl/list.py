@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from gait_bringup.gaitctl._args import node_name, seconds
 from gait_bringup.gaitctl._ros import ask_planner
 from gait_planner.robot_config import list_robots
 
@@ -24,8 +25,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description='Call ~/list_gaits of the running planner.')
     parser.add_argument('target', nargs='?', default='', metavar='ROBOT|SYSTEM',
                         help='robot configuration id or mechanics-core system id')
-    parser.add_argument('--planner', default='/gait_planner', help='planner node name')
-    parser.add_argument('--timeout', type=float, default=10.0, help='seconds to wait')
+    parser.add_argument('--planner', type=node_name, default='/gait_planner',
+                        help='planner node name')
+    parser.add_argument('--timeout', type=seconds, default=10.0, help='seconds to wait')
     parser.add_argument('--json', action='store_true', help='print the answer as JSON')
     parser.set_defaults(func=list_gaits)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from gait_bringup.gaitctl._args import count, node_name, seconds
 from gait_bringup.gaitctl._ros import ask_planner
 from gait_bringup.gaitctl.list import split_target
 
@@ -22,11 +23,12 @@ def add_request_arguments(parser: argparse.ArgumentParser) -> None:
                         help="direction goal such as +x, -y, +theta (instead of GAIT)")
     parser.add_argument('--period', type=float, default=0.0,
                         help='seconds per cycle (0: the planner default)')
-    parser.add_argument('--cycles', type=int, default=1, help='number of cycles')
+    parser.add_argument('--cycles', type=count, default=1, help='number of cycles')
     parser.add_argument('--amplitude', type=float, default=0.0,
                         help='amplitude scale about the gait centre (0: 1.0)')
-    parser.add_argument('--planner', default='/gait_planner', help='planner node name')
-    parser.add_argument('--timeout', type=float, default=30.0, help='seconds to wait')
+    parser.add_argument('--planner', type=node_name, default='/gait_planner',
+                        help='planner node name')
+    parser.add_argument('--timeout', type=seconds, default=30.0, help='seconds to wait')
 
 
 def fill_request(request: Any, args: argparse.Namespace) -> Any:
@@ -37,7 +39,7 @@ def fill_request(request: Any, args: argparse.Namespace) -> Any:
     request.gait = args.gait
     request.expressions = list(args.expr)
     request.period = float(args.period)
-    request.cycles = max(0, int(args.cycles))
+    request.cycles = int(args.cycles)
     request.amplitude_scale = float(args.amplitude)
     request.direction_goal = args.direction
     return request

@@ -71,6 +71,12 @@ def test_executor_streams_rejects_and_holds(ros_process, rclpy_context, wait_unt
                 paused = commands[-1][1].position[0]
                 time.sleep(0.3)
                 assert commands[-1][1].position[0] == pytest.approx(paused, abs=1e-9)
+                # A second pause says what is the case (not 'no trajectory is running').
+                again = client.call_async(Trigger.Request())
+                wait_until(again.done, 5, what='second pause answer')
+                assert not again.result().success
+                assert again.result().message.startswith('already paused'), \
+                    again.result().message
         wait_until(lambda: commands[-1][1].position[0] > 1.0, 5, what='resumed motion')
         assert stop.wait_for_service(timeout_sec=5)
         future = stop.call_async(Trigger.Request())
@@ -83,6 +89,11 @@ def test_executor_streams_rejects_and_holds(ros_process, rclpy_context, wait_unt
         assert all(m.velocity[0] == 0.0 and m.position[1] == 0.0 for m in recent)
         assert states[-1].mode == ExecutorState.MODE_HOLDING
         assert list(commands[-1][1].name) == ['a', 'b']
+        resume = node.create_client(Trigger, '/gait_executor/resume')
+        future = resume.call_async(Trigger.Request())
+        wait_until(future.done, 5, what='resume answer while holding')
+        assert not future.result().success
+        assert future.result().message == 'nothing to resume: no trajectory is running'
         # Commands arrive at about rate_hz (a loose bound: this is not a timing test).
         span = commands[-1][0] - commands[0][0]
         assert len(commands) / span > 100.0

@@ -248,8 +248,11 @@ class ExecutorNode(Node):
             if ok:
                 self._mode = ExecutorState.MODE_PAUSED
                 self._message = 'paused'
+            already = self.sampler.paused
         response.success = ok
-        response.message = 'paused' if ok else 'nothing to pause: no trajectory is running'
+        response.message = 'paused' if ok else (
+            'already paused (resume continues the trajectory)' if already
+            else 'nothing to pause: no trajectory is running')
         return response
 
     def resume_callback(self, request: Trigger.Request,
@@ -260,8 +263,11 @@ class ExecutorNode(Node):
             if ok:
                 self._mode = ExecutorState.MODE_RUNNING
                 self._message = 'resumed'
+            running = self.sampler.running
         response.success = ok
-        response.message = 'resumed' if ok else 'nothing to resume: not paused'
+        response.message = 'resumed' if ok else (
+            'nothing to resume: the trajectory is running, not paused' if running
+            else 'nothing to resume: no trajectory is running')
         return response
 
     def shutdown(self) -> None:

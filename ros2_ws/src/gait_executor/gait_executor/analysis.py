@@ -7,8 +7,12 @@ trajectory with its accumulated momentum, or else ``net_displacement_per_cycle``
 cycle from rest; dissertation eqs 6.1-6.5, from a ``/gait_planner/prediction`` topic or,
 failing that, the YAML of the bag's custom_data ``gait_suite/prediction``, see
 :func:`gait_executor.bag.update_custom_data`) and the one measured by odometry, ``g_k^{-1}
-g_{k+1}`` in SE(2) (the displacement from the cycle's start pose, expressed in the body frame
-at that pose: the thesis' "starting at the identity", Section 6.1); per joint, the tracking
+g_{k+1}`` in the fiber group (the displacement from the cycle's start pose, expressed in the
+body frame at that pose: the thesis' "starting at the identity", Section 6.1). The group is
+the one whose coordinates the prediction names (SE(2) ``x, y, theta``, SO(2) ``theta``, SO(3)
+``alpha, beta, gamma``); its operations are those of :mod:`gait_planner.lie`, and the
+odometry pose is read as the mock bridge publishes it (SE(2): position and yaw; SO(2): yaw;
+SO(3): the orientation, twist = body angular velocity); per joint, the tracking
 error between commanded (``/joint_commands``) and measured (``/joint_states``) positions; and
 the executor's timing statistics. Figures are drawn by :mod:`gait_executor.analysis_figures`
 (matplotlib imported only there, lazily).
@@ -37,6 +41,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from gait_planner.lie import GROUPS, LieGroup
 import numpy as np
 import yaml
 
@@ -49,8 +54,10 @@ __all__ = [
     'JointTracking',
     'Series',
     'analyze_bag',
+    'compose_all',
+    'fiber_group',
     'load_series',
-    'se2_compose_coords',
+    'relative_motion',
     'se2_relative',
 ]
 
@@ -81,6 +88,7 @@ class Series:
     """The time series an analysis needs, read from a bag (times in s from the bag start)."""
 
     start_ns: int = 0
+    message_count: int = 0
     joint_names: list[str] = field(default_factory=list)
     cmd_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     cmd_q: dict[str, np.ndarray] = field(default_factory=dict)
@@ -91,6 +99,10 @@ class Series:
     odom: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     #: Odometry rates (x_dot, y_dot, yaw_dot) in the odom frame from its twist, shape (n, 3).
     odom_rate: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Odometry orientation quaternions (x, y, z, w), shape (n, 4), and the body angular
+    #: velocity of the twist, shape (n, 3): the pose of an SO(3) fiber.
+    odom_quat: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    odom_angular: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     #: Predicted path poses (x, y, yaw), shape (m, 3), in the planner's odom frame.
     path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     prediction: Any = None
@@ -113,6 +125,7 @@ def load_series(path: Path | str) -> Series:
     out = Series()
     with BagReader(path) as bag:
         out.start_ns = bag.start_time if bag.message_count else 0
+        out.message_count = bag.message_count
         out.custom_data = bag.custom_data
         present = [t for t in (T_COMMANDS, T_STATES, T_ODOM, T_PREDICTION, T_PATH,
                                T_TRAJECTORY, T_EXECUTOR) if t in bag.topics()]
@@ -122,6 +135,8 @@ def load_series(path: Path | str) -> Series:
         odom_t: list[float] = []
         odom: list[tuple[float, float, float]] = []
         odom_rate: list[tuple[float, float, float]] = []
+        odom_quat: list[tuple[float, float, float, float]] = []
+        odom_angular: list[tuple[float, float, float]] = []
         exec_rows: list[tuple[float, float, int]] = []
         executor_duration: float | None = None
         for message in bag.messages(present):
@@ -149,6 +164,9 @@ def load_series(path: Path | str) -> Series:
                 c, s = math.cos(yaw), math.sin(yaw)
                 odom_rate.append((c * tw.linear.x - s * tw.linear.y,
                                   s * tw.linear.x + c * tw.linear.y, tw.angular.z))
+                q = pose.orientation
+                odom_quat.append((q.x, q.y, q.z, q.w))
+                odom_angular.append((tw.angular.x, tw.angular.y, tw.angular.z))
             elif message.topic == T_PREDICTION:
                 out.prediction = msg
             elif message.topic == T_PATH:
@@ -177,6 +195,8 @@ def load_series(path: Path | str) -> Series:
     out.odom_t = np.array(odom_t)
     out.odom = np.array(odom).reshape(-1, 3)
     out.odom_rate = np.array(odom_rate).reshape(-1, 3)
+    out.odom_quat = np.array(odom_quat, dtype=float).reshape(-1, 4)
+    out.odom_angular = np.array(odom_angular, dtype=float).reshape(-1, 3)
     if len(out.odom):
         out.odom[:, 2] = np.unwrap(out.odom[:, 2])
     if exec_rows:
@@ -312,31 +332,103 @@ def _relative_error(pred: np.ndarray, meas: np.ndarray, coords: Sequence[str]) -
     return float(np.linalg.norm(meas[idx] - pred[idx]) / scale)
 
 
-def _measured(series: Series, t0: float, t1: float, coords: Sequence[str]) -> np.ndarray | None:
-    if len(series.odom_t) < 2 or t0 < series.odom_t[0] - 0.05 or t1 > series.odom_t[-1] + 0.05:
+def fiber_group(coords: Sequence[str]) -> LieGroup | None:
+    """Return the fiber group of :mod:`gait_planner.lie` with these coordinates, or None."""
+    for group in GROUPS.values():
+        if tuple(group.coordinates) == tuple(coords):
+            return group
+    return None
+
+
+@dataclass(frozen=True)
+class _FiberOdometry:
+    """The odometry as fiber poses: times (n,), coordinates (n, dim), coordinate rates."""
+
+    group: LieGroup
+    t: np.ndarray
+    poses: np.ndarray
+    rates: np.ndarray
+
+
+def _rotation_vectors(quat: np.ndarray) -> np.ndarray:
+    """Return the rotation vectors (n, 3) of unit quaternions (x, y, z, w) (n, 4)."""
+    norm = np.linalg.norm(quat, axis=1, keepdims=True)
+    q = np.where(norm > 0, quat / np.where(norm > 0, norm, 1.0), [0.0, 0.0, 0.0, 1.0])
+    q = np.where(q[:, 3:] < 0, -q, q)  # the same rotation, angle in [0, pi]
+    v = q[:, :3]
+    sin_half = np.linalg.norm(v, axis=1)
+    angle = 2.0 * np.arctan2(sin_half, q[:, 3])
+    scale = np.where(sin_half > 1e-12, angle / np.where(sin_half > 1e-12, sin_half, 1.0), 2.0)
+    return v * scale[:, None]
+
+
+def _fiber_odometry(series: Series, group: LieGroup) -> _FiberOdometry:
+    """Return the odometry of ``series`` in the coordinates of ``group``."""
+    if group.name == 'SE(2)':
+        poses, rates = series.odom, series.odom_rate
+    elif group.name == 'SO(2)':
+        poses, rates = series.odom[:, 2:3], series.odom_rate[:, 2:3]
+    else:  # SO(3): the orientation itself; the twist is the body angular velocity
+        poses = group.coords(group.exp_matrix(_rotation_vectors(series.odom_quat)))
+        poses = poses.reshape(-1, group.dim)
+        if group.angle_indices and len(poses):
+            idx = list(group.angle_indices)
+            poses[:, idx] = np.unwrap(poses[:, idx], axis=0)
+        with np.errstate(all='ignore'):
+            rates = np.einsum('nij,nj->ni', group.body_to_rates(poses), series.odom_angular)
+    return _FiberOdometry(group, series.odom_t, np.asarray(poses, float),
+                          np.asarray(rates, float))
+
+
+def relative_motion(group: LieGroup, poses: np.ndarray) -> np.ndarray:
+    """
+    Return ``g_0^{-1} g_k`` for each pose ``g_k`` of a path (coordinates, shape (n, dim)).
+
+    The group operations are those of :mod:`gait_planner.lie`; angle coordinates are
+    unwrapped along the path, so that a turn of more than pi stays a turn of more than pi.
+    """
+    poses = np.asarray(poses, dtype=float).reshape(-1, group.dim)
+    rel = np.asarray(group.compose(group.inverse(poses[0]), poses), dtype=float)
+    if group.angle_indices:
+        idx = list(group.angle_indices)
+        rel[:, idx] = np.unwrap(rel[:, idx], axis=0)
+    return rel
+
+
+def _measured(odometry: _FiberOdometry | None, t0: float, t1: float) -> np.ndarray | None:
+    """Return the measured displacement ``g(t0)^{-1} g(t1)`` from the odometry, or None."""
+    if odometry is None:
         return None
-    pose = [_odom_pose(series, t) for t in (t0, t1)]
-    rel = se2_relative(pose[0], pose[1])
-    full = {'x': rel[0], 'y': rel[1], 'theta': rel[2]}
-    return np.array([full.get(c, np.nan) for c in coords])
+    ts = odometry.t
+    if len(ts) < 2 or t0 < ts[0] - 0.05 or t1 > ts[-1] + 0.05:
+        return None
+    inside = (ts > t0) & (ts < t1)
+    path = np.vstack([_interp_pose(ts, odometry.poses, odometry.rates, t0),
+                      odometry.poses[inside],
+                      _interp_pose(ts, odometry.poses, odometry.rates, t1)])
+    return relative_motion(odometry.group, path)[-1]
 
 
 def _odom_pose(series: Series, t: float) -> np.ndarray:
+    """Return the planar odometry pose (x, y, yaw) at time t (see :func:`_interp_pose`)."""
+    return _interp_pose(series.odom_t, series.odom, series.odom_rate, t)
+
+
+def _interp_pose(ts: np.ndarray, poses: np.ndarray, rates: np.ndarray, t: float) -> np.ndarray:
     """
-    Return the odometry pose (x, y, yaw) at time t.
+    Return the pose (fiber coordinates) at time t from samples of poses and their rates.
 
     Between two samples the pose is the cubic Hermite interpolant of the poses and their
     rates (from the twist), exact to fourth order; linear when the odometry has no twist.
     Samples may be tens of milliseconds apart on a loaded machine, and a moving body curves
     in between.
     """
-    ts, poses = series.odom_t, series.odom
     k = int(np.clip(np.searchsorted(ts, t) - 1, 0, len(ts) - 2))
     h = float(ts[k + 1] - ts[k])
     s = float(np.clip((t - ts[k]) / h, 0.0, 1.0)) if h > 0 else 0.0
     p0, p1 = poses[k], poses[k + 1]
-    rates = series.odom_rate
-    if len(rates) != len(ts) or not np.any(rates):
+    if len(rates) != len(ts) or not np.any(rates) or not (
+            np.all(np.isfinite(rates[k])) and np.all(np.isfinite(rates[k + 1]))):
         return p0 + s * (p1 - p0)
     m0, m1 = rates[k] * h, rates[k + 1] * h
     h00, h10 = 2 * s ** 3 - 3 * s ** 2 + 1, s ** 3 - 2 * s ** 2 + s
@@ -377,10 +469,18 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
     if period is not None and not period > 0:
         raise BagError(f'period must be > 0 s, got {period!r}.')
     series = load_series(path)
+    if not series.message_count:
+        raise BagError(f'bag {str(path)!r} holds no messages: nothing to analyse (were the '
+                       'suite topics published while it recorded?).')
     warnings: list[str] = []
     pred = _prediction(series)
     coords = tuple(pred.fiber_coordinates) if pred is not None and len(
         pred.fiber_coordinates) else ('x', 'y', 'theta')
+    group = fiber_group(coords)
+    if group is None:
+        warnings.append(f'fiber coordinates {coords} are those of no fiber group (SE(2), '
+                        'SO(2), SO(3)): no measured or composed displacement')
+    odometry = _fiber_odometry(series, group) if group is not None else None
     per_cycle = tuple(pred.net_displacement_per_cycle) if pred is not None else ()
     request = _context(series.custom_data, 'gait_suite/gait_request')
     source = 'arguments'
@@ -438,28 +538,26 @@ def analyze_bag(path: Path | str, *, cycles: int | None = None, period: float | 
             if math.isnan(t1):
                 warnings.append(f'cycle {k + 1} not completed in the recording')
                 break
-            meas = _measured(series, t0, t1, coords)
+            meas = _measured(odometry, t0, t1)
             expected = planned[k] if planned else per_cycle
             cycle_results.append(CycleResult(
                 k + 1, t0, t1, expected, _tuple(meas), _diff(meas, expected)))
     if not len(series.odom_t):
         warnings.append('no odometry (/odom) in the bag: measured displacement unavailable')
     predicted_net = None
-    if per_cycle and len(per_cycle) == len(coords):
-        net = np.zeros(len(coords))
-        for k in range(cycles):
-            net = se2_compose_coords(net, planned[k] if planned else per_cycle, coords)
-        predicted_net = _tuple(net)
+    if group is not None and per_cycle and len(per_cycle) == len(coords):
+        steps = [planned[k] if planned else per_cycle for k in range(cycles)]
+        predicted_net = _tuple(compose_all(group, steps))
     measured_net = None
     if cycle_results and cycle_results[-1].index == cycles:
-        measured_net = _tuple(_measured(series, cycle_results[0].t_start,
-                                        cycle_results[-1].t_end, coords))
+        measured_net = _tuple(_measured(odometry, cycle_results[0].t_start,
+                                        cycle_results[-1].t_end))
     rel = None
     if predicted_net is not None and measured_net is not None:
         rel = _relative_error(np.array(predicted_net), np.array(measured_net), coords)
     predicted_exec = tuple(pred.net_displacement) if pred is not None and len(
         pred.net_displacement) else None
-    measured_exec = _tuple(_measured(series, *execution, coords)) if execution else None
+    measured_exec = _tuple(_measured(odometry, *execution)) if execution else None
     stamps = [a[-1] for a in (series.cmd_t, series.odom_t, series.exec_t) if len(a)]
     return AnalysisResult(
         bag=str(path), duration=float(max(stamps)) if stamps else 0.0,
@@ -483,23 +581,20 @@ def _diff(measured: Any, predicted: Sequence[float]) -> tuple[float, ...] | None
     return tuple(float(m - p) for m, p in zip(measured, predicted, strict=True))
 
 
-def se2_compose_coords(g: Sequence[float], h: Sequence[float],
-                       coords: Sequence[str]) -> np.ndarray:
+def compose_all(group: LieGroup, steps: Sequence[Sequence[float]]) -> np.ndarray:
     """
-    Return the product ``g h`` of two fiber displacements named by ``coords``.
+    Return the product ``h_1 h_2 ... h_n`` of fiber displacements (coordinates) in ``group``.
 
-    For SE(2) coordinates (x, y, theta): ``(x_g, y_g) + R(theta_g) (x_h, y_h)``,
-    ``theta_g + theta_h``; coordinates other than x, y, theta add up (SO(2), R^n).
+    Angle coordinates are unwrapped along the partial products (as along a path).
     """
-    gd, hd = dict(zip(coords, g, strict=True)), dict(zip(coords, h, strict=True))
-    th = gd.get('theta', 0.0)
-    c, s = math.cos(th), math.sin(th)
-    hx, hy = hd.get('x', 0.0), hd.get('y', 0.0)
-    out = {k: gd[k] + hd[k] for k in coords}
-    if 'x' in gd or 'y' in gd:
-        out['x'] = gd.get('x', 0.0) + c * hx - s * hy
-        out['y'] = gd.get('y', 0.0) + s * hx + c * hy
-    return np.array([out[k] for k in coords])
+    partial = [np.asarray(group.identity(), dtype=float)]
+    for step in steps:
+        partial.append(np.asarray(group.compose(partial[-1], step), dtype=float))
+    products = np.array(partial)
+    if group.angle_indices:
+        idx = list(group.angle_indices)
+        products[:, idx] = np.unwrap(products[:, idx], axis=0)
+    return products[-1]
 
 
 def _tracking(series: Series) -> list[JointTracking]:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from gait_executor.bag import BagError, BagReader, BagWriter, load_metadata, recover_bag
+from gait_executor.bag import (
+    BagError, BagReader, BagWriter, format_info, load_metadata, recover_bag)
 from gait_executor.bag.mcap import scan_file
 from gait_executor.bag.types import default_message, suite_typestore
 import numpy as np
@@ -43,8 +44,18 @@ def test_killed_writer_keeps_closed_files_and_recover_salvages_the_last(tmp_path
     listed = load_metadata(bag_dir)['relative_file_paths']
     assert listed == ['bag_0.mcap', 'bag_1.mcap', 'bag_2.mcap']
     assert read_ks(bag_dir) == list(range(1500))  # readable before recovery
+    # bag info says the bag was not closed, and why (the writer's marks: listed, footer).
+    warning = format_info(bag_dir).splitlines()[-1]
+    assert warning.startswith('Warning:           not closed cleanly')
+    assert 'bag_3.mcap is not in metadata.yaml and has no MCAP footer' in warning
+    assert f'gaitctl bag recover {bag_dir}' in warning
+    damaged = (bag_dir / 'bag_3.mcap').read_bytes()
     report = recover_bag(bag_dir)
     assert report.repaired == ('bag_3.mcap',)
+    # The damaged original stays beside the repaired file, byte for byte.
+    assert (bag_dir / 'bag_3.mcap.damaged').read_bytes() == damaged
+    assert 'the damaged original is kept as bag_3.mcap.damaged' in report.summary()
+    assert 'Warning' not in format_info(bag_dir)
     ks = read_ks(bag_dir)
     # Chunks close every 50 ms of message time: at most the pending chunk is lost.
     assert 1700 <= len(ks) <= 1730
@@ -61,10 +72,14 @@ def test_truncated_file_recovers_an_intact_prefix(tmp_path: Path, fraction: floa
             bag.write(topic, T0 + k * STEP, joint_state(k))
     file = bag_dir / 'bag_0.mcap'
     data = file.read_bytes()
+    assert 'Warning' not in format_info(bag_dir)  # closed cleanly
     file.write_bytes(data[:int(len(data) * fraction)])
     with pytest.raises(BagError, match='recover'):
         read_ks(bag_dir)
+    assert format_info(bag_dir).splitlines()[-1].endswith(
+        f'bag_0.mcap has no MCAP footer; run "gaitctl bag recover {bag_dir}"')
     recover_bag(bag_dir)
+    assert (bag_dir / 'bag_0.mcap.damaged').read_bytes() == data[:int(len(data) * fraction)]
     ks = read_ks(bag_dir)
     assert ks == list(range(len(ks)))  # a prefix: intact, ordered, none duplicated
     # 20 ms chunks of 20 messages: the loss is the cut plus less than one chunk.
@@ -96,6 +111,7 @@ def test_recover_is_idempotent_and_keeps_custom_data(tmp_path: Path) -> None:
     first = recover_bag(bag_dir)
     second = recover_bag(bag_dir)
     assert second.repaired == ()
+    assert sorted(p.name for p in bag_dir.glob('*.damaged*')) == ['bag_1.mcap.damaged']
     assert second.message_count == first.message_count
     assert load_metadata(bag_dir)['custom_data']['gait_suite/software'] == 'x'
 

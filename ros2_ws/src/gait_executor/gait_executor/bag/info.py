@@ -1,4 +1,11 @@
-"""Describe a bag the way ``ros2 bag info`` (Jazzy) does, from its ``metadata.yaml``."""
+"""
+Describe a bag the way ``ros2 bag info`` (Jazzy) does, from its ``metadata.yaml``.
+
+Unlike ``ros2 bag info`` it also says when the bag was not closed cleanly, by the marks the
+writer leaves (:mod:`gait_executor.bag.writer`): every file it finished is listed in
+``metadata.yaml`` and ends with the MCAP footer, so a file that is not listed, or has no
+footer, was being written when the recorder died.
+"""
 
 from __future__ import annotations
 
@@ -6,9 +13,11 @@ from pathlib import Path
 import time
 from typing import Any
 
+from .errors import BagError
+from .mcap import file_closed
 from .metadata import load_metadata
 
-__all__ = ['format_info', 'format_size', 'format_time']
+__all__ = ['format_info', 'format_size', 'format_time', 'unclean_files']
 
 _INDENT = ' ' * 19
 
@@ -29,6 +38,32 @@ def format_time(ns: int) -> str:
     return f'{stamp}.{nsec:09d} ({sec}.{nsec:09d})'
 
 
+def unclean_files(path: Path | str, listed: list[str]) -> list[str]:
+    """
+    Return what shows that the bag at ``path`` was not closed cleanly ([] when it was).
+
+    :param listed: The ``relative_file_paths`` of its metadata.
+    """
+    path = Path(path)
+    names = [Path(f).name for f in listed]
+    found: list[str] = []
+    for name in names:
+        file = path / name
+        if not file.is_file():
+            found.append(f'{name} is listed but missing')
+    for file in sorted(path.glob('*.mcap')):
+        try:
+            closed = file_closed(file)
+        except BagError:
+            closed = False
+        if file.name not in names:
+            found.append(f'{file.name} is not in metadata.yaml'
+                         + ('' if closed else ' and has no MCAP footer'))
+        elif not closed:
+            found.append(f'{file.name} has no MCAP footer')
+    return found
+
+
 def format_info(path: Path | str, *, custom_data: bool = False) -> str:
     """
     Return the ``ros2 bag info`` text of the bag at ``path``.
@@ -36,6 +71,9 @@ def format_info(path: Path | str, *, custom_data: bool = False) -> str:
     :param path: The bag directory.
     :param custom_data: Also list the custom_data entries (``ros2 bag info`` does not).
     :raises BagError: When ``path`` is not a bag.
+
+    A bag that was not closed cleanly gets a last line ``Warning: ...`` saying why and that
+    ``gaitctl bag recover`` repairs it.
     """
     path = Path(path)
     info: dict[str, Any] = load_metadata(path)
@@ -68,4 +106,9 @@ def format_info(path: Path | str, *, custom_data: bool = False) -> str:
         for key, value in sorted((info.get('custom_data') or {}).items()):
             first = str(value).splitlines()[0] if str(value) else ''
             lines.append(f'Custom data:       {key}: {first[:60]}')
+    unclean = unclean_files(path, files)
+    if unclean:
+        shown = '; '.join(unclean[:4]) + ('; ...' if len(unclean) > 4 else '')
+        lines.append(f'Warning:           not closed cleanly (its recorder was interrupted, or '
+                     f'is still writing): {shown}; run "gaitctl bag recover {path}"')
     return '\n'.join(lines)

@@ -31,6 +31,7 @@ __all__ = [
     'McapFileWriter',
     'McapScan',
     'McapSchema',
+    'file_closed',
     'rewrite_file',
     'scan_file',
 ]
@@ -406,6 +407,34 @@ def _parse_records(data: bytes | memoryview, scan: McapScan, *, top: bool, base:
     return pos
 
 
+#: Bytes at the end of a closed MCAP file: the footer record (29 bytes), then the magic.
+_TAIL = 29 + 8
+
+
+def _ends_closed(tail: bytes, size: int) -> bool:
+    """Return True when a file of ``size`` bytes ending in ``tail`` has footer and magic."""
+    return size >= 8 + _TAIL and len(tail) >= _TAIL and tail.endswith(MAGIC) \
+        and tail[-_TAIL] == _OP_FOOTER
+
+
+def file_closed(path: Path) -> bool:
+    """
+    Return True when the MCAP file at ``path`` was closed (it ends with footer and magic).
+
+    Reads only the last bytes: a recorder killed while writing leaves a file without them.
+
+    :raises BagError: When the file cannot be read.
+    """
+    try:
+        with Path(path).open('rb') as fh:
+            size = fh.seek(0, 2)
+            fh.seek(max(0, size - _TAIL))
+            tail = fh.read()
+    except OSError as err:
+        raise BagError(f'cannot read bag file {str(path)!r}: {err}.') from err
+    return _ends_closed(tail, size)
+
+
 def scan_file(path: Path) -> McapScan:
     """
     Read every intact record of an MCAP file, tolerating a missing or damaged tail.
@@ -422,8 +451,7 @@ def scan_file(path: Path) -> McapScan:
     if not data.startswith(MAGIC):
         raise BagError(f'{str(path)!r} is not an MCAP file (bad magic {data[:8]!r}).')
     scan = McapScan(path)
-    scan.complete = (len(data) >= 8 + 37 and data.endswith(MAGIC)
-                     and data[-37] == _OP_FOOTER)
+    scan.complete = _ends_closed(data[-_TAIL:], len(data))
     stop = _parse_records(memoryview(data)[8:], scan, top=True, base=8) + 8
     if not scan.complete:
         if stop < len(data):

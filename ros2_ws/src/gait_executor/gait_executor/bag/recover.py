@@ -3,8 +3,10 @@ Recover a bag after its recorder died: repair its MCAP files and rebuild ``metad
 
 Every ``*.mcap`` file of the directory is scanned record by record. A closed, intact file is
 kept as it is. A file without its footer (the recorder was killed while writing it) or with a
-damaged chunk is rewritten with its intact messages (chunks whose CRC-32 matches), and the
-original moves to ``.recover-backup/``. ``metadata.yaml`` is then rebuilt from the files
+damaged chunk is rewritten with its intact messages (chunks whose CRC-32 matches); the
+original is kept beside it as ``<name>.damaged`` (renamed before the repaired file takes its
+place, so that nothing is lost if recovery itself is interrupted), and so is a file with no
+intact message at all, which leaves the bag. ``metadata.yaml`` is then rebuilt from the files
 present, keeping the custom_data and QoS of the old metadata when it can be read (or else
 those each file carries).
 """
@@ -23,9 +25,10 @@ from .metadata import (
     build_metadata, FileInfo, load_metadata, qos_from_yaml, TopicInfo, write_metadata)
 from .writer import CUSTOM_DATA_RECORD
 
-__all__ = ['BACKUP_DIR', 'RecoverReport', 'recover_bag']
+__all__ = ['DAMAGED_SUFFIX', 'RecoverReport', 'recover_bag']
 
-BACKUP_DIR = '.recover-backup'
+#: Suffix of the copy of a damaged file that recovery keeps beside the repaired one.
+DAMAGED_SUFFIX = '.damaged'
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,8 @@ class RecoverReport:
     repaired: tuple[str, ...]
     dropped: tuple[str, ...]
     problems: tuple[str, ...]
+    #: Original file name -> name of the damaged copy kept beside it.
+    kept: tuple[tuple[str, str], ...] = ()
 
     @property
     def message_count(self) -> int:
@@ -47,8 +52,12 @@ class RecoverReport:
         """Return a short human-readable account."""
         lines = [f'recovered {str(self.path)!r}: {len(self.files)} file(s), '
                  f'{self.message_count} messages']
-        lines += [f'  repaired {name}' for name in self.repaired]
-        lines += [f'  dropped {name} (no intact message)' for name in self.dropped]
+        kept = dict(self.kept)
+        lines += [f'  repaired {name} (the damaged original is kept as {kept[name]})'
+                  if name in kept else f'  repaired {name}' for name in self.repaired]
+        lines += [f'  dropped {name} (no intact message; kept as {kept[name]})'
+                  if name in kept else f'  dropped {name} (no intact message)'
+                  for name in self.dropped]
         lines += [f'  {p}' for p in self.problems]
         return '\n'.join(lines)
 
@@ -58,15 +67,19 @@ def _file_order(path: Path) -> tuple[int, str]:
     return (int(match.group(1)) if match else -1, path.name)
 
 
-def _backup(path: Path) -> None:
-    backup = path.parent / BACKUP_DIR
-    backup.mkdir(exist_ok=True)
-    target = backup / path.name
+def _keep_damaged(path: Path) -> str:
+    """Rename a damaged file to ``<name>.damaged`` (``.damaged.1``, ... if taken); the name."""
+    target = path.with_name(path.name + DAMAGED_SUFFIX)
     n = 1
     while target.exists():
-        target = backup / f'{path.name}.{n}'
+        target = path.with_name(f'{path.name}{DAMAGED_SUFFIX}.{n}')
         n += 1
-    os.replace(path, target)
+    try:
+        os.replace(path, target)
+    except OSError as err:
+        raise BagError(f'cannot keep the damaged file {str(path)!r} as {target.name!r}: '
+                       f'{err.strerror or err}.') from err
+    return target.name
 
 
 def _file_info(scan: McapScan) -> FileInfo:
@@ -116,12 +129,13 @@ def recover_bag(path: Path | str) -> RecoverReport:
     repaired: list[str] = []
     dropped: list[str] = []
     problems: list[str] = []
+    kept: list[tuple[str, str]] = []
     for file in files:
         try:
             scan = scan_file(file)
         except BagError as err:
             problems.append(str(err))
-            _backup(file)
+            kept.append((file.name, _keep_damaged(file)))
             dropped.append(file.name)
             continue
         problems += [f'{file.name}: {p}' for p in scan.problems]
@@ -137,7 +151,7 @@ def recover_bag(path: Path | str) -> RecoverReport:
                 channel.topic, scan.schemas[channel.schema_id].name, qos_from_yaml(qos),
                 known.get('type_description_hash') or meta.get('topic_type_hash', ''))
         if not scan.messages:
-            _backup(file)
+            kept.append((file.name, _keep_damaged(file)))
             dropped.append(file.name)
             continue
         if not scan.intact:
@@ -145,11 +159,12 @@ def recover_bag(path: Path | str) -> RecoverReport:
             if tmp.exists():
                 tmp.unlink()
             rewrite_file(scan, tmp)
-            _backup(file)
+            kept.append((file.name, _keep_damaged(file)))
             os.replace(tmp, file)
             repaired.append(file.name)
         infos.append(_file_info(scan))
     ordered = sorted(topics.values(), key=lambda t: (
         list(old_topics).index(t.name) if t.name in old_topics else len(old_topics), t.name))
     write_metadata(path, build_metadata(ordered, infos, custom_data=custom_data))
-    return RecoverReport(path, tuple(infos), tuple(repaired), tuple(dropped), tuple(problems))
+    return RecoverReport(path, tuple(infos), tuple(repaired), tuple(dropped), tuple(problems),
+                         tuple(kept))

@@ -56,8 +56,11 @@ def test_usage_errors_return_2_and_help_returns_0(capsys):
     (['replay', 'BAG', '--topics', 'a b'], "argument --topics: 'a b' is not a valid ROS topic"),
     (['analyze', 'BAG', '--cycles', '0'], 'argument --cycles: must be between 1 and'),
 ])
-def test_values_outside_what_the_verb_can_take_are_usage_errors(argv, needle, capsys):
+def test_values_outside_what_the_verb_can_take_are_usage_errors(argv, needle, capsys,
+                                                                tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # where a default bag would go: nothing may be created
     assert main(argv) == 2
+    assert not any(tmp_path.iterdir())
     err = capsys.readouterr().err
     assert 'Traceback' not in err
     last = err.strip().splitlines()[-1]  # argparse: the usage, then one error line

@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+import itertools
 import math
 
 import numpy as np
@@ -70,10 +71,14 @@ _MAX_DEPTH = 100
 #: Characters of the expression an error message shows (a window around the position).
 _SHOW = 72
 _ORDER_LABEL = ('value', 'first time derivative', 'second time derivative')
-#: Samples per check interval of the pole search, and the growth of |f| between a zoom to
-#: 1e-7 and one to the float resolution of t that marks a pole (a smooth peak gives ~1).
+#: Samples per check interval of the pole search, and how much higher than 1e-7 away a
+#: maximum of |f| is at a pole (at a smooth peak: about as high).
 _POLE_SAMPLES = 4097
 _POLE_GROWTH = 1e3
+#: Largest first and second time derivative (sympy tree nodes) an expression may have: the
+#: library's largest has about 100; the second derivative grows like the cube of the
+#: nesting depth, and differentiating and compiling a huge one takes minutes.
+_MAX_NODES = (1_000, 10_000)
 
 
 def _window(text: str, position: int) -> tuple[str, int]:
@@ -437,10 +442,10 @@ def _pole(fn: Callable[[np.ndarray], np.ndarray], lo: float, hi: float) -> float
     Return a time in [lo, hi] where ``|fn|`` grows without bound (a pole), or None.
 
     Finite samples do not show a pole between them (``tan(t)`` is finite at every float), so
-    ``|fn|`` is sampled densely and, around each local maximum, a ternary search zooms in to
-    the float resolution of t. A maximum that still grows by more than ``_POLE_GROWTH`` from a
-    bracket of 1e-7 to the last one, and ends that much above the typical sample, is a pole; a
-    smooth peak (however narrow) stops growing at once.
+    ``|fn|`` is sampled densely and, around each local maximum, a grid search zooms in to the
+    float resolution of t (17 points per bracket, 8 times narrower each step). A maximum more
+    than ``_POLE_GROWTH`` times above ``|fn|`` 1e-7 away from it, and that much above the
+    typical sample, is a pole; at a smooth peak (however narrow) the two are alike.
     """
     t = np.linspace(lo, hi, _POLE_SAMPLES)
     with np.errstate(all='ignore'):
@@ -454,33 +459,55 @@ def _pole(fn: Callable[[np.ndarray], np.ndarray], lo: float, hi: float) -> float
     if n < 3 or not peaks.size:
         return None
     a, b = t[np.maximum(peaks - 1, 0)], t[np.minimum(peaks + 1, n - 1)]
-    coarse = np.full(peaks.size, np.nan)
     best = v[peaks]
-    for _ in range(100):
-        m1, m2 = a + (b - a) / 3.0, b - (b - a) / 3.0
+    rows = np.arange(peaks.size)
+    k = 17  # points per bracket and step: each step shrinks the brackets 8 times
+    for _ in range(24):
+        grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, k)[None, :]
         with np.errstate(all='ignore'):
-            f1, f2 = np.abs(fn(m1)), np.abs(fn(m2))
-        bad = ~(np.isfinite(f1) & np.isfinite(f2))
-        if np.any(bad):
-            k = int(np.flatnonzero(bad)[0])
-            return float(m1[k] if not np.isfinite(f1[k]) else m2[k])
-        best = np.maximum(f1, f2)
-        left = f1 < f2
-        a, b = np.where(left, m1, a), np.where(left, b, m2)
-        narrow = np.isnan(coarse) & (b - a < 1e-7 * (1.0 + np.abs(a)))
-        coarse[narrow] = best[narrow]
+            f = np.abs(fn(grid.ravel())).reshape(grid.shape)
+        if not np.all(np.isfinite(f)):
+            return float(grid.ravel()[np.flatnonzero(~np.isfinite(f.ravel()))[0]])
+        j = np.argmax(f, axis=1)
+        best = f[rows, j]
+        top = grid[rows, j]
+        a, b = grid[rows, np.maximum(j - 1, 0)], grid[rows, np.minimum(j + 1, k - 1)]
+        if np.all(b - a <= 4.0 * np.spacing(1.0 + np.abs(a))):
+            break
+    # How much higher the maximum is than |fn| 1e-7 away from it.
+    step = 1e-7 * (1.0 + np.abs(top))
     with np.errstate(all='ignore'):
-        growth = best / np.maximum(coarse, np.finfo(float).tiny)
+        near = np.maximum(np.abs(fn(top - step)), np.abs(fn(top + step)))
+        growth = best / np.maximum(near, np.finfo(float).tiny)
     # Growing, and far above the typical sample: rounding noise near a zero also "grows"
     # (the sample grid may hold the float nearest to the pole, so not above every sample).
     large = (best > _POLE_GROWTH * float(np.median(v))) & (best > 1e-6 * float(np.max(v)))
     hits = np.flatnonzero((growth > _POLE_GROWTH) & large)
-    return None if not hits.size else float(0.5 * (a[hits[0]] + b[hits[0]]))
+    return None if not hits.size else float(top[hits[0]])
 
 
 def _strip_delta(expr: sp.Expr) -> sp.Expr:
     """Drop the DiracDelta terms sympy produces when differentiating ``sign``/``abs``."""
     return expr.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.Integer(0))
+
+
+def _derivative(expr: sp.Expr, order: int, text: str) -> sp.Expr:
+    """
+    Return d expr/dt (the ``order``-th time derivative of the gait expression ``text``).
+
+    :raises ExpressionError: when sympy cannot differentiate it, or the result has more than
+        ``_MAX_NODES[order - 1]`` nodes (counted only up to the limit).
+    """
+    try:
+        out = _strip_delta(sp.diff(expr, T))
+    except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:
+        raise ExpressionError(f'cannot differentiate ({str(exc)[:_SHOW]})', text, 0) from None
+    limit = _MAX_NODES[order - 1]
+    nodes = sum(1 for _ in itertools.islice(sp.preorder_traversal(out), limit + 1))
+    if nodes > limit:
+        raise ExpressionError(f'expression too complex: its {_ORDER_LABEL[order]} has more '
+                              f'than {limit} terms (nodes), the limit', text, 0)
+    return out
 
 
 @dataclass(frozen=True)
@@ -551,10 +578,10 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
         raise ExpressionError(f'non-finite value at t = {times[k]:.6g}', text, bad.start)
     try:
         expr = to_sympy(tree, {k: sp.Float(float(v)) for k, v in values.items()})
-        d1 = _strip_delta(sp.diff(expr, T))
-        d2 = _strip_delta(sp.diff(d1, T))
     except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:
-        raise ExpressionError(f'cannot differentiate ({exc})', text, 0) from None
+        raise ExpressionError(f'cannot differentiate ({str(exc)[:_SHOW]})', text, 0) from None
+    d1 = _derivative(expr, 1, text)
+    d2 = _derivative(d1, 2, text)
     for order, e in enumerate((expr, d1, d2)):
         if e.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
             form = str(e)

@@ -233,3 +233,13 @@ def test_poles_between_samples_are_refused_with_their_time(text: str, label: str
 ])
 def test_steep_but_bounded_expressions_are_not_poles(text: str) -> None:
     assert compile_expression(text) is not None
+
+
+def test_expressions_whose_derivatives_explode_are_refused():
+    """60 nested sines parse, but the second derivative would have 1e5 terms (minutes)."""
+    text = 'sin(' * 60 + 't' + ')' * 60
+    parse(text)
+    with pytest.raises(ExpressionError, match='expression too complex: its first time '
+                                              'derivative has more than 1000 terms'):
+        compile_expression(text)
+    compile_expression('sin(' * 10 + 't' + ')' * 10)  # deep enough for any real gait

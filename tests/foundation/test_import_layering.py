@@ -32,7 +32,7 @@ ALLOWED = {
     'gait_common': {'gait_mechanics'},
     'gait_planner': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
     'gait_executor': {'gait_common', 'gait_interfaces'},
-    'gait_experiments': {'gait_interfaces'},
+    'gait_experiments': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
     'servo_bridge': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
     'gait_bringup': set(PACKAGES) | {'gait_interfaces'},
 }

@@ -12,6 +12,8 @@
   <depend>rosgraph_msgs</depend>
   <!-- The message types of the recorded suite topics (imported by name at run time). -->
   <depend>gait_interfaces</depend>
+  <exec_depend>gait_mechanics</exec_depend>
+  <exec_depend>gait_common</exec_depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>
@@ -27,6 +29,8 @@
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-scipy</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+import itertools
 import math
 
 import numpy as np
@@ -65,8 +66,39 @@ FUNCTIONS: dict[str, tuple[int, Callable[..., sp.Expr], Callable[..., np.ndarray
 
 _CONSTANTS: dict[str, tuple[sp.Expr, float]] = {'pi': (sp.pi, math.pi), 'e': (sp.E, math.e)}
 _MAX_LENGTH = 2000
+#: Deepest nesting: each parenthesis, function call, sign and exponent opens a level.
 _MAX_DEPTH = 100
+#: Characters of the expression an error message shows (a window around the position).
+_SHOW = 72
 _ORDER_LABEL = ('value', 'first time derivative', 'second time derivative')
+#: Samples per check interval of the pole search, and how much higher than 1e-7 away a
+#: maximum of |f| is at a pole (at a smooth peak: about as high).
+_POLE_SAMPLES = 4097
+_POLE_GROWTH = 1e3
+#: Largest first and second time derivative (sympy tree nodes) an expression may have: the
+#: library's largest has about 100; the second derivative grows like the cube of the
+#: nesting depth, and differentiating and compiling a huge one takes minutes.
+_MAX_NODES = (1_000, 10_000)
+
+
+def _window(text: str, position: int) -> tuple[str, int]:
+    """Return the part of ``text`` a message shows around ``position``, and its caret column."""
+    if len(text) <= _SHOW:
+        return text, position
+    lo = max(0, min(position - _SHOW // 2, len(text) - _SHOW))
+    shown, column = text[lo:lo + _SHOW], position - lo
+    if lo > 0:
+        shown, column = '...' + shown, column + 3
+    if lo + _SHOW < len(text):
+        shown += '...'
+    return shown, column
+
+
+def _quote(text: str) -> str:
+    """Return ``text`` quoted for a message, elided when long (with its length)."""
+    if len(text) <= _SHOW:
+        return repr(text)
+    return f'{text[:_SHOW // 2]!r}... ({len(text)} characters)'
 
 
 class ExpressionError(GaitError):
@@ -82,10 +114,10 @@ class ExpressionError(GaitError):
         """
         self.text = text
         self.position = max(0, min(position, len(text)))
-        shown = text.replace('\n', ' ').replace('\t', ' ')
+        shown, column = _window(text.replace('\n', ' ').replace('\t', ' '), self.position)
         super().__init__(
-            f'{message} at position {self.position} of expression {text!r}.\n'
-            f'    {shown}\n    {" " * self.position}^')
+            f'{message} at position {self.position} of expression {_quote(text)}.\n'
+            f'    {shown}\n    {" " * column}^')
 
 
 @dataclass(frozen=True)
@@ -199,19 +231,20 @@ class _Parser:
             raise self.fail(f'unexpected {tok.text!r}', tok)
         return node
 
-    def enter(self) -> None:
+    def enter(self, tok: _Token) -> None:
+        """Open a nesting level at ``tok`` (a parenthesis, function call, sign or exponent)."""
         self.depth += 1
         if self.depth > _MAX_DEPTH:
-            raise self.fail(f'expression nested deeper than {_MAX_DEPTH} levels')
+            raise self.fail(f'expression nested too deep: level {self.depth} opens here, the '
+                            f'limit is {_MAX_DEPTH} levels (each parenthesis, function call, '
+                            'sign and exponent opens one)', tok)
 
     def expr(self) -> Node:
-        self.enter()
         node = self.term()
         while self.peek().kind == 'op' and self.peek().text in '+-':
             op = self.take().text
             rhs = self.term()
             node = Node(op, None, (node, rhs), node.start, rhs.end)
-        self.depth -= 1
         return node
 
     def term(self) -> Node:
@@ -226,7 +259,7 @@ class _Parser:
         tok = self.peek()
         if tok.kind == 'op' and tok.text in '+-':
             self.take()
-            self.enter()
+            self.enter(tok)
             arg = self.unary()
             self.depth -= 1
             if tok.text == '+':
@@ -239,7 +272,7 @@ class _Parser:
         tok = self.peek()
         if tok.kind == 'op' and tok.text == '^':
             self.take()
-            self.enter()
+            self.enter(tok)
             exponent = self.unary()
             self.depth -= 1
             return Node('^', None, (base, exponent), base.start, exponent.end)
@@ -269,7 +302,7 @@ class _Parser:
             allowed = ', '.join(sorted({'t', *(_CONSTANTS), *self.names, *FUNCTIONS}))
             raise self.fail(f'unknown name {name!r} (allowed: {allowed})', tok)
         if tok.kind == 'op' and tok.text == '(':
-            self.enter()
+            self.enter(tok)
             inner = self.expr()
             self.depth -= 1
             close = self.expect(')')
@@ -284,7 +317,7 @@ class _Parser:
         if nxt.kind != 'op' or nxt.text != '(':
             raise self.fail(f'function {name_tok.text!r} needs an argument list "(...)"', nxt)
         self.take()
-        self.enter()
+        self.enter(name_tok)
         args = [self.expr()]
         while self.peek().kind == 'op' and self.peek().text == ',':
             self.take()
@@ -310,8 +343,8 @@ def parse(text: str, names: Sequence[str] = ()) -> Node:
     if not isinstance(text, str):
         raise ExpressionError(f'expression must be a string, got {type(text).__name__}', '', 0)
     if len(text) > _MAX_LENGTH:
-        raise ExpressionError(f'expression longer than {_MAX_LENGTH} characters', text[:80],
-                              _MAX_LENGTH)
+        raise ExpressionError(f'expression too long: {len(text)} characters, the limit is '
+                              f'{_MAX_LENGTH}, exceeded', text, _MAX_LENGTH)
     bad = [n for n in names if n in FUNCTIONS or n in _CONSTANTS or n == 't']
     if bad:
         raise GaitError(f'parameter name {bad[0]!r} clashes with a reserved name.')
@@ -404,9 +437,77 @@ def _first_nonfinite(node: Node, t: np.ndarray, values: Mapping[str, float]) -> 
     return None
 
 
+def _pole(fn: Callable[[np.ndarray], np.ndarray], lo: float, hi: float) -> float | None:
+    """
+    Return a time in [lo, hi] where ``|fn|`` grows without bound (a pole), or None.
+
+    Finite samples do not show a pole between them (``tan(t)`` is finite at every float), so
+    ``|fn|`` is sampled densely and, around each local maximum, a grid search zooms in to the
+    float resolution of t (17 points per bracket, 8 times narrower each step). A maximum more
+    than ``_POLE_GROWTH`` times above ``|fn|`` 1e-7 away from it, and that much above the
+    typical sample, is a pole; at a smooth peak (however narrow) the two are alike.
+    """
+    t = np.linspace(lo, hi, _POLE_SAMPLES)
+    with np.errstate(all='ignore'):
+        v = np.abs(fn(t))
+    if not np.all(np.isfinite(v)):
+        return float(t[np.flatnonzero(~np.isfinite(v))[0]])
+    n = t.size
+    up = np.concatenate([[True], v[1:] > v[:-1]])
+    down = np.concatenate([v[:-1] >= v[1:], [True]])
+    peaks = np.flatnonzero(up & down)
+    if n < 3 or not peaks.size:
+        return None
+    a, b = t[np.maximum(peaks - 1, 0)], t[np.minimum(peaks + 1, n - 1)]
+    best = v[peaks]
+    rows = np.arange(peaks.size)
+    k = 17  # points per bracket and step: each step shrinks the brackets 8 times
+    for _ in range(24):
+        grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, k)[None, :]
+        with np.errstate(all='ignore'):
+            f = np.abs(fn(grid.ravel())).reshape(grid.shape)
+        if not np.all(np.isfinite(f)):
+            return float(grid.ravel()[np.flatnonzero(~np.isfinite(f.ravel()))[0]])
+        j = np.argmax(f, axis=1)
+        best = f[rows, j]
+        top = grid[rows, j]
+        a, b = grid[rows, np.maximum(j - 1, 0)], grid[rows, np.minimum(j + 1, k - 1)]
+        if np.all(b - a <= 4.0 * np.spacing(1.0 + np.abs(a))):
+            break
+    # How much higher the maximum is than |fn| 1e-7 away from it.
+    step = 1e-7 * (1.0 + np.abs(top))
+    with np.errstate(all='ignore'):
+        near = np.maximum(np.abs(fn(top - step)), np.abs(fn(top + step)))
+        growth = best / np.maximum(near, np.finfo(float).tiny)
+    # Growing, and far above the typical sample: rounding noise near a zero also "grows"
+    # (the sample grid may hold the float nearest to the pole, so not above every sample).
+    large = (best > _POLE_GROWTH * float(np.median(v))) & (best > 1e-6 * float(np.max(v)))
+    hits = np.flatnonzero((growth > _POLE_GROWTH) & large)
+    return None if not hits.size else float(top[hits[0]])
+
+
 def _strip_delta(expr: sp.Expr) -> sp.Expr:
     """Drop the DiracDelta terms sympy produces when differentiating ``sign``/``abs``."""
     return expr.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.Integer(0))
+
+
+def _derivative(expr: sp.Expr, order: int, text: str) -> sp.Expr:
+    """
+    Return d expr/dt (the ``order``-th time derivative of the gait expression ``text``).
+
+    :raises ExpressionError: when sympy cannot differentiate it, or the result has more than
+        ``_MAX_NODES[order - 1]`` nodes (counted only up to the limit).
+    """
+    try:
+        out = _strip_delta(sp.diff(expr, T))
+    except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:
+        raise ExpressionError(f'cannot differentiate ({str(exc)[:_SHOW]})', text, 0) from None
+    limit = _MAX_NODES[order - 1]
+    nodes = sum(1 for _ in itertools.islice(sp.preorder_traversal(out), limit + 1))
+    if nodes > limit:
+        raise ExpressionError(f'expression too complex: its {_ORDER_LABEL[order]} has more '
+                              f'than {limit} terms (nodes), the limit', text, 0)
+    return out
 
 
 @dataclass(frozen=True)
@@ -456,8 +557,9 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
     :param check_times: times at which the expression and its derivatives must be finite
         (default: 257 points of one cycle, [0, 2*pi]).
     :returns: the compiled expression.
-    :raises ExpressionError: on a syntax error, unknown name, or a non-finite value, with a
-        caret at the offending position.
+    :raises ExpressionError: on a syntax error, unknown name, a non-finite value or a pole (an
+        unbounded value or derivative between the check times), with a caret at the offending
+        position.
     """
     values = dict(values or {})
     for name, value in values.items():
@@ -476,14 +578,16 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
         raise ExpressionError(f'non-finite value at t = {times[k]:.6g}', text, bad.start)
     try:
         expr = to_sympy(tree, {k: sp.Float(float(v)) for k, v in values.items()})
-        d1 = _strip_delta(sp.diff(expr, T))
-        d2 = _strip_delta(sp.diff(d1, T))
     except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:
-        raise ExpressionError(f'cannot differentiate ({exc})', text, 0) from None
+        raise ExpressionError(f'cannot differentiate ({str(exc)[:_SHOW]})', text, 0) from None
+    d1 = _derivative(expr, 1, text)
+    d2 = _derivative(d1, 2, text)
     for order, e in enumerate((expr, d1, d2)):
         if e.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            form = str(e)
+            form = form if len(form) <= _SHOW else form[:_SHOW] + '...'
             raise ExpressionError(
-                f'{_ORDER_LABEL[order]} is not finite (simplifies to {e})', text, 0)
+                f'{_ORDER_LABEL[order]} is not finite (simplifies to {form})', text, 0)
     funcs = tuple(_lambdify(e) for e in (expr, d1, d2))
     compiled = CompiledExpression(text, tree, expr, (expr, d1, d2), funcs)
     for order in (0, 1, 2):
@@ -492,4 +596,11 @@ def compile_expression(text: str, values: Mapping[str, float] | None = None,
             k = int(np.flatnonzero(~np.isfinite(vals))[0])
             raise ExpressionError(
                 f'{_ORDER_LABEL[order]} is not finite at t = {times[k]:.6g}', text, 0)
+    if times.size > 1:
+        lo, hi = float(np.min(times)), float(np.max(times))
+        for order in (0, 1, 2):
+            where = _pole(lambda tt, k=order: compiled(tt, k), lo, hi)
+            if where is not None:
+                raise ExpressionError(f'{_ORDER_LABEL[order]} is unbounded near t = {where:.6g} '
+                                      '(a pole)', text, 0)
     return compiled

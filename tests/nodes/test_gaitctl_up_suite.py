@@ -44,9 +44,9 @@ def test_up_with_a_file_path_runs_every_node_on_that_file(spawn, ros_domain_id, 
     path.write_text(yaml.safe_dump(data))
     suite = spawn([_exe(), 'up', str(path), '--mock'])
     wait_until(lambda: 'executor streaming steer_copy' in suite.output()
-               and f'mock bridge for {path}' in suite.output(), 90,
-               what='the executor and the mock bridge on the copied file')
-    assert f"gait planner ready (robot '{path}')" in suite.output()
+               and f'mock bridge for {path}' in suite.output()
+               and f"gait planner ready (robot '{path}')" in suite.output(), 90,
+               what='the planner, the executor and the mock bridge on the copied file')
     # A request that names no robot plans for the planner's own: the file.
     plan = _gaitctl('plan', '', 'phi1', '--json', '--timeout', '60')
     assert plan.returncode == 0, plan.stdout + plan.stderr

@@ -46,6 +46,9 @@ def _run(argv: list[str], env: dict[str, str], cwd: Path, timeout: float) -> str
 
 @pytest.mark.slow
 @pytest.mark.timeout(1800)
+# In the realtime group: its pip install and compile load the machine, which the timing-
+# sensitive process tests of that group must not share.
+@pytest.mark.xdist_group('realtime')
 def test_gait_mechanics_installs_with_pip_and_runs_without_ros(tmp_path: Path) -> None:
     venv = tmp_path / 'venv'
     subprocess.run([sys.executable, '-m', 'venv', str(venv)], check=True, timeout=300)

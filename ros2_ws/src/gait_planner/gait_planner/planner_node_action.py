@@ -445,6 +445,13 @@ class ExecuteGaitServer:
             return self._fail(handle, f'no /joint_states within {JOINT_STATE_TIMEOUT:g} s: '
                               'is the bridge running? (the approach starts at the measured '
                               'joints)')
+        # A node just restarted (or still being discovered) gets liveness_timeout to be heard
+        # again before the goal is refused; the plan then starts from its fresh joints.
+        deadline = time.monotonic() + self.liveness_timeout
+        while self._lost_node(self._joint_state_source()) and time.monotonic() < deadline:
+            if handle.is_cancel_requested or serial != self._newest:
+                break
+            time.sleep(0.05)
         try:
             plan = self.node.make_plan((self._goal_request or request_from_msg)(handle.request))
         except planning.PlanError as exc:

@@ -162,6 +162,10 @@ def _print_table(run: DemoRun, summary: dict[str, Any]) -> float:
     worst = 0.0
     for cycle in summary.get('cycles', []):
         pred, meas = cycle['predicted'], cycle['measured']
+        if meas is None:  # no odometry covers this cycle: a failure, said as such
+            print(f'   cycle {cycle["index"]}: no odometry recorded over this cycle')
+            worst = math.inf
+            continue
         err = _relative_error(pred, meas)
         worst = max(worst, err)
         print(f'   cycle {cycle["index"]}: predicted '

@@ -15,8 +15,9 @@ import re
 import subprocess
 import sys
 
-from gait_common.robot_config import (
-    brief, load_robot, MAX_FILE_BYTES, MAX_NODES, parse_robot, read_yaml, RobotConfigError)
+from gait_common.robot_config import load_robot, parse_robot, RobotConfigError
+from gait_common.robot_file import MAX_FILE_BYTES, MAX_NODES, read_yaml
+from gait_common.text import brief
 from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
 import yaml

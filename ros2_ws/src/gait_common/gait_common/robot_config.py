@@ -20,9 +20,9 @@ system's sets, the ``parameters`` are the system's, and every number is finite a
 sane range (:data:`PARAMETER_RANGE` for the physical parameters, :data:`MAX_MAGNITUDE` for
 joint values).
 
-Files are read by :func:`read_yaml` only: at most :data:`MAX_FILE_BYTES`, UTF-8 text, no
-anchors or aliases (so no "billion laughs"), no duplicate keys, nesting at most
-:data:`MAX_DEPTH` deep, at most :data:`MAX_NODES` values.
+Files are read by :func:`gait_common.robot_file.read_yaml` only: bounded in size, UTF-8
+text, no anchors or aliases (so no "billion laughs"), no duplicate keys, bounded nesting and
+number of values.
 
 Pure Python (no rclpy): :func:`load_robot` returns a frozen :class:`RobotConfig` or raises
 :class:`RobotConfigError` with a one-line message naming the file and the key path, e.g.
@@ -38,35 +38,30 @@ import functools
 import math
 import os
 from pathlib import Path
-import reprlib
 from typing import Any
 
 from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
-import yaml
 
+from gait_common.robot_file import parse_yaml, path_label, read_text, RobotConfigError
+from gait_common.text import brief
 from gait_mechanics.catalog import SYSTEM_IDS
 
 __all__ = [
     'CONFIG_DIR_ENV',
     'KNOWN_PROTOCOLS',
     'KNOWN_SYSTEMS',
-    'MAX_DEPTH',
-    'MAX_FILE_BYTES',
     'MAX_MAGNITUDE',
-    'MAX_NODES',
     'PARAMETER_RANGE',
     'JointConfig',
     'JointLimits',
     'PlannerSettings',
     'RobotConfig',
     'RobotConfigError',
-    'brief',
     'config_dirs',
     'is_robot_path',
     'list_robots',
     'load_robot',
     'parse_robot',
-    'read_yaml',
     'robot_path',
 ]
 
@@ -81,13 +76,6 @@ KNOWN_PROTOCOLS: tuple[str, ...] = ('maestro', 'ssc32', 'roboclaw', 'mock')
 #: description (base variables, parameters, parameter sets).
 KNOWN_SYSTEMS: tuple[str, ...] = SYSTEM_IDS
 
-#: Largest robot file read, in bytes (the shipped files have 1-2 KiB).
-MAX_FILE_BYTES = 256 * 1024
-#: Deepest nesting of mappings and lists in a robot file (the schema needs 4).
-MAX_DEPTH = 16
-#: Most YAML nodes (scalars, lists, mappings) in a robot file (a shipped one has ~150):
-#: PyYAML needs seconds for a few hundred thousand.
-MAX_NODES = 10_000
 #: Range of a physical parameter (SI units: m, kg, kg m^2) that must be > 0; one that may be
 #: zero (a point mass) ranges from 0 to the same maximum. Outside it the twin's mechanics
 #: overflow or turn singular (1e200 overflows when the model is instantiated).
@@ -106,10 +94,6 @@ _NONNEGATIVE_UNITS = frozenset({'m', 'kg', 'kg m^2'})
 #: The planner node's own bounds of its knot_spacing and max_cycles parameters.
 _MAX_KNOT_SPACING = 1.0
 _MAX_CYCLES = 100_000
-
-
-class RobotConfigError(ValueError):
-    """A robot configuration file is missing, unreadable or violates the schema."""
 
 
 @dataclass(frozen=True)
@@ -231,39 +215,6 @@ def list_robots() -> list[str]:
     return sorted(ids)
 
 
-def brief(value: Any, limit: int = 60) -> str:
-    """
-    Return a short repr of a value for an error message (elided, one line, bounded).
-
-    Containers show their first few items, long strings their ends, huge integers their size:
-    a message never echoes a file's content.
-    """
-    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
-        return f'an integer of about {int(value.bit_length() * math.log10(2))} digits'
-    try:
-        text = _REPR.repr(value)
-    except Exception:  # a repr that fails (or overflows) says only the type
-        text = f'<{type(value).__name__}>'
-    return _clip(text, limit)
-
-
-def _clip(text: str, limit: int) -> str:
-    """Return text on one line, elided to ``limit`` characters."""
-    text = ' '.join(text.split())
-    return text if len(text) <= limit else f'{text[:limit - 3]}...'
-
-
-_REPR = reprlib.Repr()
-_REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 2, 40, 40
-_REPR.maxlist = _REPR.maxtuple = _REPR.maxdict = _REPR.maxset = 4
-
-
-def _where(path: Path | str) -> str:
-    """Return a file path for a message (elided in the middle when very long)."""
-    text = str(path)
-    return text if len(text) <= 200 else f'{text[:100]}...{text[-97:]}'
-
-
 def is_robot_path(robot_id_or_path: str | os.PathLike[str]) -> bool:
     """Return True when a robot argument is a file path (ends in .yaml/.yml or has a /)."""
     text = str(robot_id_or_path)
@@ -302,136 +253,23 @@ def load_robot(robot_id_or_path: str | os.PathLike[str]) -> RobotConfig:
             raise RobotConfigError(f'robot: no such file: {brief(text, 200)}.')
     else:
         path = robot_path(text)
-    text = _read_text(path)
+    text = read_text(path)
     key = (str(path), text)  # keyed by content: an edited file is parsed again
     cached = _PARSED.get(key)
     if cached is not None:
         return cached
-    data = _parse_yaml(text, path)
+    data = parse_yaml(text, path)
     try:
         config = parse_robot(data, path=path)
         if config.robot != path.stem:
             raise _fail('robot', f'must equal the file stem {brief(path.stem)}, got '
                         f'{brief(config.robot)}')
     except RobotConfigError as exc:
-        raise RobotConfigError(f'{_where(path)}: {exc}') from None
+        raise RobotConfigError(f'{path_label(path)}: {exc}') from None
     if len(_PARSED) > 64:
         _PARSED.clear()
     _PARSED[key] = config
     return config
-
-
-# --- safe YAML reading -----------------------------------------------------------------------
-
-
-def read_yaml(path: str | os.PathLike[str]) -> Any:
-    """
-    Read a YAML file of the suite safely and return its data.
-
-    At most :data:`MAX_FILE_BYTES` are read; the file must be UTF-8 text without NUL bytes;
-    anchors and aliases (``&a``, ``*a``: the "billion laughs" expansion), duplicate keys,
-    tags other than YAML's standard ones, nesting deeper than :data:`MAX_DEPTH` and more
-    than :data:`MAX_NODES` values are refused.
-
-    :raises RobotConfigError: With a one-line message naming the file and, where YAML gives
-        it, the line.
-    """
-    path = Path(path)
-    return _parse_yaml(_read_text(path), path)
-
-
-def _read_text(path: Path) -> str:
-    try:
-        with path.open('rb') as fh:
-            raw = fh.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise RobotConfigError(f'{_where(path)}: cannot read: {exc.strerror or exc}.') from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise RobotConfigError(f'{_where(path)}: larger than {MAX_FILE_BYTES} bytes; a robot '
-                               'file has a few kilobytes.')
-    try:
-        text = raw.decode('utf-8')
-    except UnicodeDecodeError as exc:
-        raise RobotConfigError(f'{_where(path)}: not UTF-8 text (byte {exc.start}); is it a '
-                               'binary file?') from None
-    if '\x00' in text:
-        line = text.count('\n', 0, text.index('\x00')) + 1
-        raise RobotConfigError(f'{_where(path)}: line {line}: NUL byte; is it a binary file?')
-    return text
-
-
-class _YamlRefused(yaml.MarkedYAMLError):
-    """A YAML construct robot files never need (anchor, alias, duplicate key, deep nesting)."""
-
-
-class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader without anchors, aliases or duplicate keys, with a nesting cap."""
-
-    def __init__(self, stream: str) -> None:
-        super().__init__(stream)
-        self._depth = 0
-        self._nodes = 0
-
-    def compose_node(self, parent: Any, index: Any) -> Any:
-        event = self.peek_event()
-        if isinstance(event, yaml.AliasEvent):
-            raise _YamlRefused(problem='aliases (*name) are not allowed in a robot file',
-                               problem_mark=event.start_mark)
-        if getattr(event, 'anchor', None) is not None:
-            raise _YamlRefused(problem='anchors (&name) are not allowed in a robot file',
-                               problem_mark=event.start_mark)
-        self._depth += 1
-        self._nodes += 1
-        if self._depth > MAX_DEPTH:
-            raise _YamlRefused(problem=f'nested deeper than {MAX_DEPTH} levels',
-                               problem_mark=event.start_mark)
-        if self._nodes > MAX_NODES:
-            raise _YamlRefused(problem=f'more than {MAX_NODES} values',
-                               problem_mark=event.start_mark)
-        try:
-            return super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
-
-    def construct_mapping(self, node: Any, deep: bool = False) -> Any:
-        if isinstance(node, yaml.MappingNode):
-            seen: set[Any] = set()
-            for key_node, _ in node.value:
-                if isinstance(key_node, yaml.ScalarNode):
-                    key = (key_node.tag, key_node.value)
-                    if key in seen:
-                        raise _YamlRefused(problem=f'duplicate key {brief(key_node.value)}',
-                                           problem_mark=key_node.start_mark)
-                    seen.add(key)
-        return super().construct_mapping(node, deep=deep)
-
-
-def _parse_yaml(text: str, path: Path) -> Any:
-    try:
-        loader = _StrictLoader(text)  # the reader already checks the characters
-        try:
-            return loader.get_single_data()
-        finally:
-            loader.dispose()
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        problem = exc.problem or exc.context or type(exc).__name__
-        where = f'line {mark.line + 1}: ' if mark is not None else ''
-        raise RobotConfigError(f'{_where(path)}: {where}not valid YAML: '
-                               f'{_clip(problem, 120)}.') from None
-    except yaml.reader.ReaderError as exc:
-        line = text.count('\n', 0, max(0, exc.position)) + 1
-        char = exc.character
-        if not isinstance(char, int):
-            char = ord(char[:1]) if char else 0
-        raise RobotConfigError(f'{_where(path)}: line {line}: not valid YAML: unacceptable '
-                               f'character #x{char:04x}.') from None
-    except (yaml.YAMLError, ValueError, OverflowError, TypeError, RecursionError,
-            MemoryError) as exc:
-        # e.g. an integer of more digits than Python converts, an impossible date
-        reason = str(exc).split(':', 1)[0] or type(exc).__name__
-        raise RobotConfigError(f'{_where(path)}: not valid YAML: a value cannot be read: '
-                               f'{_clip(reason, 100)}.') from None
 
 
 # --- schema validation -----------------------------------------------------------------------

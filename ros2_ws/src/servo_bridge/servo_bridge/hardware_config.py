@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import math
 from typing import Any
 
-from gait_common.robot_config import brief
+from gait_common.text import brief
 
 __all__ = [
     'PROTOCOLS',

@@ -55,6 +55,7 @@ class PlannerNode(Node):
         self._lock = threading.Lock()
         self._joint_state: dict[str, float] = {}
         self._joint_stamp = 0.0
+        self._action: Any = None  # the ExecuteGait server, made below
         self._service_group = MutuallyExclusiveCallbackGroup()
         self._reentrant_group = ReentrantCallbackGroup()
         self.trajectory_pub = self.create_publisher(JointTrajectory, '~/joint_trajectory',
@@ -68,7 +69,6 @@ class PlannerNode(Node):
                             qos_profile=SERVICE_QOS, callback_group=self._service_group)
         self.create_service(PlanGait, '~/plan_gait', self.plan_gait_callback,
                             qos_profile=SERVICE_QOS, callback_group=self._service_group)
-        self._action = None
         try:
             from gait_planner.planner_node_action import ExecuteGaitServer
         except ImportError as exc:  # the action module is optional for the services
@@ -133,11 +133,13 @@ class PlannerNode(Node):
 
     # --- callbacks ----------------------------------------------------------------------
     def joint_state_callback(self, msg: JointState) -> None:
-        """Remember the latest measured joint positions (start of the approach)."""
+        """Remember the latest measured joint positions (start of the approach) and speeds."""
         with self._lock:
             for name, pos in zip(msg.name, msg.position, strict=False):
                 self._joint_state[name] = float(pos)
             self._joint_stamp = self.get_clock().now().nanoseconds * 1e-9
+        if self._action is not None:  # the joint velocities a plan starts from
+            self._action.motion.joints(msg)
 
     def current_joints(self) -> dict[str, float]:
         """Return a copy of the latest measured joint positions by name."""

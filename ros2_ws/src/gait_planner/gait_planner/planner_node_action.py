@@ -237,10 +237,9 @@ class ExecuteGaitServer:
         # A lost serial link refuses and aborts goals; the joints known before are forgotten.
         self.link_watch = LinkWatch(node, callback_group=callback_group,
                                     on_lost=getattr(node, 'forget_joints', None))
+        # The latest twist (fed by the /odom callback below) and joint velocities (fed by the
+        # planner node's own /joint_states callback): the motion a plan starts from.
         self.motion = LatestMotion()
-        node.create_subscription(JointState, '/joint_states',
-                                 survive(node, '/joint_states', self.motion.joints), 10,
-                                 callback_group=callback_group)
         node.create_subscription(ExecutorState, f'{executor}/state',
                                  survive(node, f'{executor}/state', self._state_callback), 10,
                                  callback_group=callback_group)

@@ -501,8 +501,11 @@ def test_execute_ends_naming_the_node_when_the_executor_the_bridge_or_the_planne
         end = _sec(traj.header.stamp) + t[-1]
         wait_until(lambda: time.time() > end + 0.5, 20, what='the trajectory to be over')
         ros_process('gait_executor', 'executor_node', *robot)
+        # The new executor takes the latched, finished trajectory and rejects it as old; the
+        # next goal must not read that rejection as its own.
         n = len(probe.states)
-        wait_until(lambda: len(probe.states) > n + 2, 30, what="the new executor's ~/state")
+        wait_until(lambda: len(probe.states) > n and probe.states[-1].rejected >= 1, 30,
+                   what="the new executor's rejection of the latched old trajectory")
         # The bridge dies: the goal aborts, naming it, and the executor holds.
         out = run_and_kill('KD_phi2', bridge)
         assert 'the bridge /mock_bridge is gone' in out, out
@@ -550,7 +553,7 @@ def test_a_goal_paused_longer_than_its_trajectory_stays_alive_and_follows_the_ex
         wait_until(sent.done, 20, what='goal response')
         handle = sent.result()
         result = probe.on_spin_thread(handle.get_result_async)
-        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_RUNNING
+        wait_until(lambda: probe.states and probe.states[-1].mode == ExecutorState.MODE_RUNNING
                    and probe.states[-1].progress > 0.1, 30, what='the trajectory under way')
         assert trigger('pause').success
         wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_PAUSED, 10,

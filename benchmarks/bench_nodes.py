@@ -7,9 +7,20 @@ Benchmarks of the node suite (prints figures; no pass/fail).
    loop), and drift: the change of (arrival - stamp) of /joint_commands between the first and
    the last second of the run (goal < 1 ms), plus ticks against the elapsed time.
 3. Command to /joint_states latency through the mock bridge.
+4. From an accepted ExecuteGait goal to the first streamed command of its trajectory: the
+   planner, the executor and the mock bridge run as processes; the client notes when the goal
+   is accepted and when the first ``/joint_commands`` message that differs from the hold
+   before the goal arrives (the approach leaves the held joints at once, so that is the first
+   command sampled from the new trajectory, give or take one executor tick). Goals are
+   canceled after that command and the next one is sent once the robot holds again.
 
 Usage: ``scripts/env python benchmarks/bench_nodes.py [--calls 200] [--duration 20]
-[--robots sim_trikke,...] [--skip plan,executor,mock]``.
+[--robots sim_trikke,...] [--goals 10] [--skip plan,executor,mock,execute]``.
+
+The script works against this tree and the trees of earlier commits (``GAIT_BENCH_ROOT``
+names the tree whose built nodes it starts; requests are filled whether their fields are
+flat or inside one ``request`` field): ``benchmarks/side_by_side.py`` runs it on two
+commits in one run.
 """
 
 from __future__ import annotations
@@ -24,7 +35,7 @@ import time
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(os.environ.get('GAIT_BENCH_ROOT') or Path(__file__).resolve().parents[1])
 INSTALL = ROOT / 'ros2_ws' / 'install'
 
 BARE_LOOP = r'''
@@ -46,6 +57,14 @@ while True:
 late.sort()
 print(late[len(late) // 2], late[int(0.99 * (len(late) - 1))], late[-1])
 '''
+
+
+def _fill(message: object, **fields: object) -> object:
+    """Set request fields on ``message`` or, where it has one, on its ``request`` field."""
+    target = getattr(message, 'request', message)
+    for name, value in fields.items():
+        setattr(target, name, value)
+    return message
 
 
 def _exe(package: str, name: str) -> list[str]:
@@ -100,7 +119,7 @@ def bench_plan(node: object, robots: list[str], calls: int) -> None:
             if not gaits:
                 print(f'{robot:22s} no library gaits')
                 continue
-            request = PlanGait.Request(robot=robot, gait=gaits[0].name, cycles=1)
+            request = _fill(PlanGait.Request(), robot=robot, gait=gaits[0].name, cycles=1)
             for _ in range(5):
                 first = _call(plan, request)
             if not first.success:
@@ -226,6 +245,96 @@ def bench_mock(node: object, count: int = 1000) -> None:
           f'100 Hz): {lat.size}/{count} answered, {_ms(lat)}, max {1e3 * lat.max():.3f} ms')
 
 
+def bench_execute(node: object, robot: str, goals: int) -> None:
+    """Time from an accepted ExecuteGait goal to the first command of its trajectory."""
+    from action_msgs.msg import GoalStatus
+    from gait_interfaces.action import ExecuteGait
+    from gait_interfaces.srv import ListGaits
+    from rclpy.action import ActionClient
+    from sensor_msgs.msg import JointState
+
+    commands: list[tuple[float, tuple[float, ...]]] = []
+    lock = threading.Lock()
+
+    def on_command(m: JointState) -> None:
+        with lock:
+            commands.append((time.perf_counter(), tuple(m.position) + tuple(m.velocity)))
+
+    sub = node.create_subscription(JointState, '/joint_commands', on_command, 100)
+    procs = [_start([*_exe('servo_bridge', 'mock_bridge_node'), '--ros-args', '-p',
+                     f'robot:={robot}']),
+             _start([*_exe('gait_executor', 'executor_node'), '--ros-args', '-p',
+                     f'robot:={robot}']),
+             _start([*_exe('gait_planner', 'planner_node'), '--ros-args', '-p',
+                     f'robot:={robot}'])]
+    client = ActionClient(node, ExecuteGait, '/gait_planner/execute_gait')
+    listing = node.create_client(ListGaits, '/gait_planner/list_gaits')
+    try:
+        if not (client.wait_for_server(timeout_sec=60.0)
+                and listing.wait_for_service(timeout_sec=30.0)):
+            print('\n== ExecuteGait: the planner did not come up')
+            return
+        gait = _call(listing, ListGaits.Request(robot=robot)).gaits[0].name
+        delays = []
+        for _ in range(goals):
+            time.sleep(1.5)  # holding again, and the planner has fresh joint states
+            with lock:
+                if not commands:
+                    continue
+                hold = commands[-1][1]
+            accepted: list[float] = []
+            done = threading.Event()
+            goal = _fill(ExecuteGait.Goal(), robot=robot, gait=gait, cycles=1)
+
+            def on_response(future: object, accepted: list[float] = accepted,
+                            done: threading.Event = done) -> None:
+                accepted.append(time.perf_counter())
+                done.set()
+
+            send = client.send_goal_async(goal)
+            send.add_done_callback(on_response)
+            if not done.wait(30.0) or not send.result().accepted:
+                print('goal not accepted')
+                continue
+            handle = send.result()
+            moved = None
+            t_end = time.monotonic() + 30.0
+            while moved is None and time.monotonic() < t_end:
+                with lock:
+                    moved = next((t for t, v in commands if t > accepted[0] and (
+                        len(v) != len(hold)
+                        or max(abs(a - b) for a, b in zip(v, hold, strict=True)) > 1e-9)),
+                        None)
+                time.sleep(0.01)
+            if moved is not None:
+                delays.append(moved - accepted[0])
+            cancel = handle.cancel_goal_async()
+            t_end = time.monotonic() + 10.0
+            while not cancel.done() and time.monotonic() < t_end:
+                time.sleep(0.01)
+            result = handle.get_result_async()
+            t_end = time.monotonic() + 10.0
+            while not result.done() and time.monotonic() < t_end:
+                time.sleep(0.01)
+            if result.done() and result.result().status not in (GoalStatus.STATUS_CANCELED,
+                                                                 GoalStatus.STATUS_ABORTED,
+                                                                 GoalStatus.STATUS_SUCCEEDED):
+                print(f'goal ended with status {result.result().status}')
+        if len(delays) > 1:
+            d = np.array(delays[1:])
+            print(f'\n== accepted ExecuteGait goal -> first streamed command ({robot}, {gait}):'
+                  f' first goal {1e3 * delays[0]:.1f} ms; next {d.size}: {_ms(d)}, '
+                  f'max {1e3 * d.max():.3f} ms')
+        else:
+            print(f'\n== accepted ExecuteGait goal -> first streamed command ({robot}): no '
+                  'command moved')
+    finally:
+        client.destroy()
+        node.destroy_subscription(sub)
+        for proc in reversed(procs):
+            _stop(proc)
+
+
 def main() -> None:
     """Run the benchmarks."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
@@ -233,6 +342,8 @@ def main() -> None:
     parser.add_argument('--duration', type=float, default=20.0)
     parser.add_argument('--robots', default='')
     parser.add_argument('--rates', default='50,100,500')
+    parser.add_argument('--goals', type=int, default=10)
+    parser.add_argument('--execute-robot', default='sim_kinematic_snake')
     parser.add_argument('--skip', default='')
     args = parser.parse_args()
     os.environ.setdefault('ROS_DOMAIN_ID', '87')
@@ -252,6 +363,8 @@ def main() -> None:
             bench_executor(node, [float(r) for r in args.rates.split(',')], args.duration)
         if 'mock' not in skip:
             bench_mock(node)
+        if 'execute' not in skip:
+            bench_execute(node, args.execute_robot, args.goals)
     finally:
         executor.shutdown()
         thread.join(5.0)

@@ -25,6 +25,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
+from gait_common.robot_file import path_label, read_yaml, RobotConfigError
 import yaml
 
 from .bag.errors import BagError
@@ -37,16 +38,18 @@ def load_context_file(path: Path | str) -> dict[str, str]:
     """
     Return the string-to-string mapping of a YAML context file.
 
-    Values that are not strings are dumped as YAML text.
+    Values that are not strings are dumped as YAML text. The file is read by the suite's one
+    bounded YAML reader (:func:`gait_common.robot_file.read_yaml`: size, UTF-8, no aliases,
+    no duplicate keys, bounded nesting), as robot files are.
 
     :raises BagError: When the file cannot be read or is not a mapping.
     """
     try:
-        data = yaml.safe_load(Path(path).read_text(encoding='utf-8'))
-    except (OSError, yaml.YAMLError) as err:
-        raise BagError(f'cannot read context_file {str(path)!r}: {err}.') from err
+        data = read_yaml(path)
+    except RobotConfigError as err:
+        raise BagError(f'context_file: {err}') from err
     if not isinstance(data, dict):
-        raise BagError(f'context_file {str(path)!r} must hold a YAML mapping, '
+        raise BagError(f'context_file {path_label(path)} must hold a YAML mapping, '
                        f'got {type(data).__name__}.')
     return {str(k): v if isinstance(v, str) else yaml.safe_dump(v, sort_keys=False)
             for k, v in data.items()}

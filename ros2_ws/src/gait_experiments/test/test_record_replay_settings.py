@@ -84,3 +84,27 @@ def test_info_lists_files_topics_and_counts_like_ros2_bag_info(tmp_path: Path) -
     assert any(line.startswith('Start:             ') and line.endswith('(10.000000000)')
                for line in lines)
     assert format_size(1536) == '1.5 KiB' and format_size(100) == '100.0 B'
+
+
+def test_context_file_is_read_by_the_bounded_reader(tmp_path: Path) -> None:
+    """A context file gets the robot files' limits: an alias bomb is refused at once."""
+    from gait_experiments.recorder_node import load_context_file
+
+    good = tmp_path / 'context.yaml'
+    good.write_text('operator: ada\nrun: {speed: 2}\n', encoding='utf-8')
+    assert load_context_file(good) == {'operator': 'ada', 'run': 'speed: 2\n'}
+    bomb = tmp_path / 'bomb.yaml'
+    bomb.write_text('a: &a [x, x, x, x, x, x, x, x, x]\n'
+                    + ''.join(f'{c}: &{c} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n'
+                              for p, c in zip('abcdefgh', 'bcdefghi', strict=True)),
+                    encoding='utf-8')
+    with pytest.raises(BagError, match=r'context_file.*bomb\.yaml.*anchors'):
+        load_context_file(bomb)
+    duplicate = tmp_path / 'twice.yaml'
+    duplicate.write_text('run: 1\nrun: 2\n', encoding='utf-8')
+    with pytest.raises(BagError, match=r'twice\.yaml.*duplicate'):
+        load_context_file(duplicate)
+    listing = tmp_path / 'list.yaml'
+    listing.write_text('- a\n', encoding='utf-8')
+    with pytest.raises(BagError, match='must hold a YAML mapping'):
+        load_context_file(listing)

@@ -195,7 +195,7 @@ def test_the_graph_sees_lazy_relative_and_submodule_imports() -> None:
     assert len(modules) > 80
     pairs = {(e.source, e.target, e.lazy) for e in edges}
     # module level, absolute: gait_common's robot files need the catalog's ids
-    assert ('gait_common.robot_config', 'gait_mechanics.catalog', False) in pairs
+    assert ('gait_common.robot_schema', 'gait_mechanics.catalog', False) in pairs
     # inside a function: the mock bridge derives the model only when the node starts
     assert ('servo_bridge.mock_bridge_node', 'gait_mechanics.model', True) in pairs
     # relative: from .bag.reader import BagReader

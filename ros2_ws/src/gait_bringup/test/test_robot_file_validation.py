@@ -78,8 +78,9 @@ def test_swapped_base_variables_are_honoured():
      r'^parameters\.L: must be in \[0\.001, 1000\] m, got 5000\.$'),
     (lambda d: d.update(parameters={'M': 0.0}), r'^parameters\.M: must be in \[0\.001, 1000\] kg'),
     (lambda d: d.update(parameters={'J_r': -1.0}), r'^parameters\.J_r: must be in \[0\.001'),
-    (lambda d: d.update(parameters={'L': 10 ** 400}), r'^parameters\.L: must be finite, got an '
-                                                      r'integer of about 400 digits\.$'),
+    (lambda d: d.update(parameters={'L': 10 ** 400}),
+     r'^parameters\.L: must be at most 1e\+06 in magnitude, got an integer of about 400 '
+     r'digits\.$'),
     (lambda d: d['joints'][0].update(offset=1.0e200), r'^joints\[0\]\.offset: must be at most'),
     (lambda d: d['joints'][0].update(scale=1e-9), r'^joints\[0\]\.scale: must be at least 1e-06'),
     (lambda d: d['joints'][0]['limits'].update(velocity=float('inf')),

@@ -33,7 +33,8 @@ from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from gait_common.names import LINK_STATUS_NAME
-from gait_common.robot_config import load_robot
+from gait_common.hardware_schema import HardwareConfig
+from gait_common.robot_config import load_robot, RobotConfigError
 from gait_common.text import elide
 from gait_common.ros import SERVICE_QOS, spin_node, survive
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
@@ -42,8 +43,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from .drivers import make_driver
-from .hardware_config import HardwareConfig, HardwareConfigError, parse_hardware
+from .drivers import driver_class, make_driver
 from .mapping import JointLimit, MotionLimiter
 from .transport import ControllerLink, LinkStatus, SerialTransport
 
@@ -62,19 +62,25 @@ class RobotSetup:
 
 def load_setup(robot: str, port: str = '') -> RobotSetup:
     """
-    Load a robot configuration (id or path) and validate its hardware section.
+    Load a robot configuration (id or path, its hardware section validated with the rest).
 
     :param robot: a robot id (a file of gait_bringup's ``config/robots``) or a file path.
+    :param port: An override of the file's ``hardware.port`` ('' = the file's).
 
-    :raises ValueError: (RobotConfigError or HardwareConfigError) naming the bad key.
+    :raises RobotConfigError: Naming the file and the bad key, or a protocol without a
+        driver here (``mock``).
     """
     if not robot:
-        raise HardwareConfigError("robot: parameter 'robot' is empty; give a robot id or a "
-                                  'configuration file.')
+        raise RobotConfigError("robot: parameter 'robot' is empty; give a robot id or a "
+                               'configuration file.')
     config = load_robot(robot)
     limits = tuple(JointLimit(j.limits.position_min, j.limits.position_max,
                               j.limits.velocity, j.limits.acceleration) for j in config.joints)
-    hardware = parse_hardware(config.hardware, config.joint_names)
+    hardware = config.hardware
+    try:
+        driver_class(hardware)
+    except RobotConfigError as exc:
+        raise RobotConfigError(f'{config.path}: {exc}') from None
     if port:
         hardware = hardware.with_port(port)
     return RobotSetup(config.robot, tuple(config.joint_names), limits, hardware)

@@ -15,7 +15,9 @@ import functools
 import math
 from typing import Any
 
-from .hardware_config import HardwareConfig, MotorChannel, ServoChannel
+from gait_common.hardware_schema import HardwareConfig, MotorChannel, ServoChannel
+from gait_common.validation import fail
+
 from .mapping import (counts_to_rad, JointLimit, qpps_to_rad_per_s, qus_to_rad, rad_to_counts,
                       rad_to_qus, rad_to_us, us_to_rad)
 from .protocols import Decoded, DecodeResult, maestro, NeedMore, roboclaw, ssc32
@@ -27,6 +29,8 @@ __all__ = [
     'Ssc32Driver',
     'maestro_acceleration_units',
     'maestro_speed_units',
+    'DRIVERS',
+    'driver_class',
     'make_driver',
 ]
 
@@ -352,11 +356,30 @@ def _reply(buf: bytes, address: int, command: int) -> DecodeResult[Any]:
     return roboclaw.decode_reply(buf, address, command)
 
 
+#: The driver of each serial protocol (the protocols are gait_common.hardware_schema's
+#: SERIAL_PROTOCOLS: a test checks that every one has its driver, and no other).
+DRIVERS: dict[str, type[MaestroDriver | Ssc32Driver | RoboclawDriver]] = {
+    'maestro': MaestroDriver, 'ssc32': Ssc32Driver, 'roboclaw': RoboclawDriver,
+}
+
+
 def make_driver(config: HardwareConfig,
                 limits: Sequence[JointLimit]) -> MaestroDriver | Ssc32Driver | RoboclawDriver:
-    """Return the driver of ``config.protocol``."""
-    if config.protocol == 'maestro':
-        return MaestroDriver(config, limits)
-    if config.protocol == 'ssc32':
-        return Ssc32Driver(config, limits)
-    return RoboclawDriver(config, limits)
+    """Return the driver of ``config.protocol`` (see :func:`driver_class`)."""
+    return driver_class(config)(config, limits)
+
+
+def driver_class(config: HardwareConfig) -> type[MaestroDriver | Ssc32Driver | RoboclawDriver]:
+    """
+    Return the driver class of a validated hardware section.
+
+    :raises RobotConfigError: For a protocol no driver speaks (``mock``: the mock bridge's).
+    """
+    driver = DRIVERS.get(config.protocol)
+    if driver is None:
+        if config.is_mock:
+            raise fail('hardware.protocol', "'mock' is simulated by mock_bridge_node, not "
+                       'the serial bridge')
+        raise fail('hardware.protocol', f'no driver for {config.protocol!r}; drivers: '
+                   f'{", ".join(DRIVERS)}')
+    return driver

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 import math
 
-from .hardware_config import MotorChannel, ServoChannel
+from gait_common.hardware_schema import MotorChannel, ServoChannel
 
 __all__ = [
     'JointLimit', 'MotionLimiter', 'counts_to_rad', 'qpps_to_rad_per_s', 'qus_to_rad',

@@ -5,12 +5,12 @@ import math
 from pathlib import Path
 import time
 
+from gait_common.hardware_schema import parse_hardware
 import pytest
 import yaml
 
 from servo_bridge.drivers import make_driver
 from servo_bridge.emulators import Faults, MaestroEmulator, RoboclawEmulator, Ssc32Emulator
-from servo_bridge.hardware_config import parse_hardware
 from servo_bridge.mapping import JointLimit, MotionLimiter
 from servo_bridge.protocols import maestro as mp
 from servo_bridge.transport import ControllerLink, SerialTransport

@@ -2,9 +2,9 @@
 
 import math
 
+from gait_common.hardware_schema import MotorChannel, ServoChannel
 import pytest
 
-from servo_bridge.hardware_config import MotorChannel, ServoChannel
 from servo_bridge.mapping import (counts_to_rad, JointLimit, MotionLimiter, qpps_to_rad_per_s,
                                   qus_to_rad, rad_per_s_to_qpps, rad_to_counts, rad_to_qus,
                                   rad_to_us, us_to_rad)

@@ -3,13 +3,13 @@
 import copy
 from pathlib import Path
 
+from gait_common.hardware_schema import parse_hardware
+from gait_common.robot_file import RobotConfigError
 from hypothesis import given, settings, strategies as st
 import pytest
 import yaml
 
-from servo_bridge.hardware_config import HardwareConfigError, parse_hardware
-
-ROBOTS = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
+ROBOTS = Path(__file__).resolve().parents[1] / 'config' / 'robots'
 JOINTS = ('joint1', 'joint2')
 
 
@@ -42,10 +42,11 @@ def _edit(robot: str, path: list, value) -> dict:
      r"^hardware\.protocol: unknown protocol 'p+\.\.\.p+'; expected one of maestro"),
     ('lego_pivoting_snake', ['channels', 1, 'joint'], 'j' * 100_000,
      r"^hardware\.channels\[1\]\.joint: unknown joint 'j+\.\.\.j+'; joints: joint1, joint2\.$"),
-    ('lego_pivoting_snake', ['x' * 10_000], 1, r"^hardware\.'x+\.\.\.x+': unknown key; allowed"),
+    ('lego_pivoting_snake', ['x' * 10_000], 1,
+     r"^hardware: unknown key\(s\) 'x+\.\.\.x+'; allowed: baud, calibrated, channels, "),
 ])
 def test_numbers_are_finite_and_bounded_and_values_are_elided(robot, path, value, message):
-    with pytest.raises(HardwareConfigError, match=message) as info:
+    with pytest.raises(RobotConfigError, match=message) as info:
         parse_hardware(_edit(robot, path, value), JOINTS)
     assert len(str(info.value)) < 300
 
@@ -65,5 +66,5 @@ _FIELDS = [['protocol'], ['port'], ['baud'], ['command_timeout'], ['readback_hz'
 def test_fuzzed_fields_give_a_config_or_one_short_error(path, value):
     try:
         parse_hardware(_edit('lego_pivoting_snake', path, value), JOINTS)
-    except HardwareConfigError as exc:
+    except RobotConfigError as exc:
         assert '\n' not in str(exc) and len(str(exc)) < 300, str(exc)

@@ -1,14 +1,14 @@
-"""The hardware section: the robot files parse, bad sections fail naming the key."""
+"""The hardware section (gait_common.hardware_schema): the files parse, bad ones name the key."""
 
 import copy
 from pathlib import Path
 
+from gait_common.hardware_schema import parse_hardware
+from gait_common.robot_file import RobotConfigError
 import pytest
 import yaml
 
-from servo_bridge.hardware_config import HardwareConfigError, parse_hardware
-
-ROBOTS = Path(__file__).resolve().parents[2] / 'gait_bringup' / 'config' / 'robots'
+ROBOTS = Path(__file__).resolve().parents[1] / 'config' / 'robots'
 JOINTS = ('joint1', 'joint2')
 
 
@@ -47,7 +47,8 @@ def _edit(robot: str, path: list, value) -> dict:
 
 @pytest.mark.parametrize(('robot', 'path', 'value', 'key'), [
     ('lego_pivoting_snake', ['protocol'], 'dynamixel', r'hardware\.protocol: unknown'),
-    ('lego_pivoting_snake', ['protocol'], 'mock', r'hardware\.protocol'),
+    ('lego_pivoting_snake', ['protocol'], 'mock',
+     r'^hardware: unknown key\(s\) baud, channels, maestro and 1 more; allowed: calibrated, '),
     ('lego_pivoting_snake', ['port'], KeyError, r'hardware\.port: missing'),
     ('lego_pivoting_snake', ['port'], '  ', r'hardware\.port'),
     ('lego_pivoting_snake', ['channels', 1, 'channel'], 30,
@@ -61,7 +62,8 @@ def _edit(robot: str, path: list, value) -> dict:
     ('lego_pivoting_snake', ['channels', 0, 'direction'], 2, r'channels\[0\]\.direction'),
     ('lego_pivoting_snake', ['channels', 0, 'us_per_rad'], -5, r'channels\[0\]\.us_per_rad'),
     ('lego_pivoting_snake', ['channels', 0, 'center_us'], 3000, r'channels\[0\]\.center_us'),
-    ('lego_pivoting_snake', ['channels', 0, 'bogus'], 1, r'channels\[0\]\.bogus: unknown key'),
+    ('lego_pivoting_snake', ['channels', 0, 'bogus'], 1,
+     r'^hardware\.channels\[0\]: unknown key\(s\) bogus; allowed: center_us, channel, '),
     ('lego_pivoting_snake', ['maestro', 'protocol'], 'fast', r'hardware\.maestro\.protocol'),
     ('lego_pivoting_snake', ['baud'], 12345, r'hardware\.baud'),
     ('lego_pivoting_snake', ['command_timeout'], 0, r'hardware\.command_timeout: must be > 0'),
@@ -74,18 +76,18 @@ def _edit(robot: str, path: list, value) -> dict:
     ('vi_snakeboard', ['motors'], [], r'hardware\.motors: missing or empty'),
 ])
 def test_errors_name_the_key(robot, path, value, key):
-    with pytest.raises(HardwareConfigError, match=key):
+    with pytest.raises(RobotConfigError, match=key):
         parse_hardware(_edit(robot, path, value), JOINTS)
 
 
 def test_every_joint_needs_a_channel():
     mapping = _hw('lego_pivoting_snake')
-    with pytest.raises(HardwareConfigError, match=r'hardware\.channels: no entry drives joint'):
+    with pytest.raises(RobotConfigError, match=r'hardware\.channels: no entry drives joint'):
         parse_hardware(mapping, ('joint1', 'joint2', 'joint3'))
 
 
 def test_port_override():
     hw = parse_hardware(_hw('vi_snakeboard'), JOINTS).with_port('loop://')
     assert hw.port == 'loop://'
-    with pytest.raises(HardwareConfigError, match='port'):
+    with pytest.raises(RobotConfigError, match='port'):
         hw.with_port('')

@@ -33,11 +33,11 @@ import sys
 import tempfile
 import time
 
+from gait_common.hardware_schema import parse_hardware
 import yaml
 
 from servo_bridge.drivers import make_driver
 from servo_bridge.emulators import MaestroEmulator, RoboclawEmulator, Ssc32Emulator
-from servo_bridge.hardware_config import parse_hardware
 from servo_bridge.mapping import JointLimit, MotionLimiter
 from servo_bridge.protocols import maestro as mp, roboclaw as rp, ssc32 as sp
 from servo_bridge.transport import ControllerLink, SerialTransport

@@ -45,13 +45,14 @@ def test_a_robot_id_is_passed_as_the_id():
         assert 'robot:=sim_trikke' in argv
 
 
-def test_the_serial_bridge_hardware_section_is_validated_before_starting(tmp_path):
+def test_the_hardware_section_is_validated_before_starting(tmp_path):
+    # One schema: a file the serial bridge would refuse is refused with --mock too.
     path = _copy(tmp_path, 'lego_pivoting_snake', 'bad_channel',
                  lambda d: d['hardware']['channels'][1].update(channel=40))
-    with pytest.raises(GaitctlError, match=r'bad_channel\.yaml: hardware\.channels\[1\]\.channel:'
-                                           r' must be in 0\.\.23'):
-        suite_commands(str(path), mock=False)
-    assert [n for n, _ in suite_commands(str(path), mock=True)][-1] == 'mock_bridge'
+    for mock in (False, True):
+        with pytest.raises(GaitctlError, match=r'bad_channel\.yaml: hardware\.channels\[1\]\.'
+                                               r'channel: must be in 0\.\.23'):
+            suite_commands(str(path), mock=mock)
 
 
 def test_an_invalid_file_is_refused_naming_the_file_and_key(tmp_path):

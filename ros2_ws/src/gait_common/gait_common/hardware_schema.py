@@ -301,8 +301,8 @@ def parse_hardware(mapping: Any, joint_names: Sequence[str]) -> HardwareConfig:
         if protocol == 'maestro':
             maestro = _maestro(hw)
         else:
-            ssc32 = Ssc32Settings(hw.section('ssc32', ('timed_moves',)).boolean('timed_moves',
-                                                                                 True))
+            block = hw.section('ssc32', ('timed_moves',))
+            ssc32 = Ssc32Settings(block.boolean('timed_moves', True))
     missing = [j for j in joint_names if j not in seen]
     if missing:
         key = 'motors' if protocol == 'roboclaw' else 'channels'

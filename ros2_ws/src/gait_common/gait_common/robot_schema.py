@@ -128,7 +128,7 @@ class RobotConfig:
 
     @property
     def protocol(self) -> str:
-        """Return the hardware protocol (``mock``: the digital twin)."""
+        """Return the hardware's protocol; ``mock`` is the digital twin."""
         return self.hardware.protocol
 
     @property
@@ -158,7 +158,6 @@ class RobotConfig:
     def to_base(self, joints: Sequence[float]) -> list[float]:
         """Map joint positions (joint order) to base-variable values."""
         return [j.to_base(float(q)) for j, q in zip(self.joints, joints, strict=True)]
-
 
 
 def _limits(value: Any, key: str) -> JointLimits:

@@ -91,7 +91,7 @@ class Section:
         return default
 
     def section(self, name: str, allowed: Collection[str] | None) -> Section:
-        """Return an optional sub-section (absent or ``null``: empty, i.e. its defaults)."""
+        """Return an optional sub-mapping; absent or ``null`` is empty (its defaults)."""
         value = self.data.get(name)
         return Section({} if value is None else value, self.key(name), allowed,
                        bound=self.bound)

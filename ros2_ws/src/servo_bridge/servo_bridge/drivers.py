@@ -24,13 +24,13 @@ from .protocols import Decoded, DecodeResult, maestro, NeedMore, roboclaw, ssc32
 from .transport import Readback, SerialTransport
 
 __all__ = [
+    'DRIVERS',
     'MaestroDriver',
     'RoboclawDriver',
     'Ssc32Driver',
+    'driver_class',
     'maestro_acceleration_units',
     'maestro_speed_units',
-    'DRIVERS',
-    'driver_class',
     'make_driver',
 ]
 

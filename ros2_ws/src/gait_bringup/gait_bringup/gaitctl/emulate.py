@@ -15,6 +15,8 @@ import sys
 import time
 from typing import Any
 
+from gait_common.hardware_schema import SERIAL_PROTOCOLS
+
 __all__ = ['register', 'run']
 
 
@@ -22,7 +24,7 @@ def register(subparsers: Any) -> None:
     """Add the ``emulate`` verb."""
     p = subparsers.add_parser('emulate', help='run a controller emulator on a pty',
                               description=__doc__.split('\n\n')[0].strip())
-    p.add_argument('device', choices=('maestro', 'ssc32', 'roboclaw'))
+    p.add_argument('device', choices=SERIAL_PROTOCOLS)
     p.add_argument('--baud', type=int, default=115200, help='paced baud rate (default 115200)')
     p.add_argument('--link', default=None, help='create this symlink to the pty')
     p.add_argument('--fault', action='append', default=[], metavar='SPEC',

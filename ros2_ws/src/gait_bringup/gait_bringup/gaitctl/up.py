@@ -3,12 +3,13 @@
 
 Starts the planner, the executor and the bridge (the mock bridge for a simulated robot or with
 ``--mock``, else the serial bridge ``servo_bridge_node``, with ``--port`` passed through), all
-with that robot's configuration. Ctrl-C or SIGTERM stops every process cleanly (SIGINT, then
+with that robot's configuration: the nodes of :func:`gait_bringup.suite.suite_nodes`, the
+launch file's own choice. Ctrl-C or SIGTERM stops every process cleanly (SIGINT, then
 SIGTERM, then SIGKILL after timeouts); the children also get SIGTERM if gaitctl itself dies.
 
 ROBOT is a robot id or a robot file's path; a path reaches the nodes as its absolute path, so
-they load that very file. Before starting anything, the whole file is validated (for the
-serial bridge its hardware section too), and the ROS graph of the domain is checked: another
+they load that very file. Before starting anything, the whole file is validated (its
+hardware section included), and the ROS graph of the domain is checked: another
 suite on the same ``ROS_DOMAIN_ID`` (its nodes, or any ``/odom`` publisher) is refused, since
 two suites would drive the same topics.
 """
@@ -19,7 +20,6 @@ import argparse
 import contextlib
 import ctypes
 import os
-from pathlib import Path
 import re
 import signal
 import subprocess
@@ -28,16 +28,14 @@ import time
 from typing import Any
 
 from gait_bringup.gaitctl._ros import find_executable, GaitctlError, ros_node
-from gait_common.robot_config import is_robot_path, load_robot, RobotConfigError
-from servo_bridge.hardware_config import HardwareConfigError, parse_hardware
+from gait_bringup.suite import NodeSpec, SUITE_NODES, suite_nodes
+from gait_common.robot_file import RobotConfigError
 
-__all__ = ['DISCOVERY_WAIT', 'SUITE_NODES', 'SUITE_TOPICS', 'recorder_command', 'register',
-           'running_suite', 'suite_commands', 'up']
+__all__ = ['DISCOVERY_WAIT', 'SUITE_NODES', 'SUITE_TOPICS', 'node_argv', 'recorder_command',
+           'register', 'running_suite', 'suite_commands', 'up']
 
 _PR_SET_PDEATHSIG = 1
 
-#: Node names of a running suite (as gaitctl up and suite.launch.py name them).
-SUITE_NODES: tuple[str, ...] = ('gait_planner', 'gait_executor', 'mock_bridge', 'servo_bridge')
 #: Topics that only one suite on a domain may publish.
 SUITE_TOPICS: tuple[str, ...] = ('/odom',)
 #: Seconds gaitctl up waits for DDS discovery of another suite (it stops at the first found).
@@ -66,60 +64,55 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
                    rate: float = 100.0, record: str = '') -> list[tuple[str, list[str]]]:
     """
-    Return (name, argv) of the suite's processes for a robot (an id or a file path).
+    Return (role, argv) of the suite's processes for a robot (an id or a file path).
 
-    The robot file is validated here, with the hardware section when the serial bridge will
-    read it, so that no process starts for a file a node would refuse.
+    The nodes are :func:`gait_bringup.suite.suite_nodes`' (the launch file's too), each run as
+    ``<executable> --ros-args -r __node:=<name> -p <parameter>:=<value> ...``. The robot file
+    is validated there, so no process starts for a file a node would refuse.
 
     :raises GaitctlError: On an unknown robot, an invalid file or a missing executable.
     """
     try:
-        config = load_robot(robot)
+        nodes = suite_nodes(robot, mock=mock, port=port, lag=lag, rate=rate, record=record)
     except RobotConfigError as exc:
         raise GaitctlError(str(exc)) from exc
-    use_mock = mock or config.is_mock
-    if not use_mock:
-        try:
-            hardware = parse_hardware(config.hardware, config.joint_names)
-            if port:
-                hardware.with_port(port)
-        except HardwareConfigError as exc:
-            raise GaitctlError(f'{config.path}: {exc}') from exc
-    # The nodes load the same file: a path is passed as its absolute path (quoted for the
-    # parameter's YAML parsing), an id as the id.
-    ref = _parameter_text(str(Path(robot).resolve())) if is_robot_path(robot) else config.robot
-    planner = find_executable('gait_planner', 'planner_node')
-    executor = find_executable('gait_executor', 'executor_node')
-    commands = [
-        ('planner', [str(planner), '--ros-args', '-p', f'robot:={ref}']),
-        ('executor', [str(executor), '--ros-args', '-p', f'robot:={ref}',
-                      '-p', f'rate_hz:={float(rate)!r}']),
-    ]
-    if use_mock:
-        bridge = find_executable('servo_bridge', 'mock_bridge_node')
-        commands.append(('mock_bridge', [str(bridge), '--ros-args', '-p',
-                                         f'robot:={ref}', '-p',
-                                         f'lag:={float(lag)!r}']))
-    else:
-        bridge = find_executable('servo_bridge', 'servo_bridge_node')
-        argv = [str(bridge), '--ros-args', '-p', f'robot:={ref}']
-        if port:
-            argv += ['-p', f'port:={port}']
-        commands.append(('servo_bridge', argv))
-    if record:
-        commands.append(('recorder', recorder_command(record, config.path)))
-    return commands
+    return [(node.role, node_argv(node)) for node in nodes]
+
+
+def node_argv(node: NodeSpec) -> list[str]:
+    """Return the command line of one node: its installed executable, name and parameters."""
+    argv = [str(find_executable(node.package, node.executable)), '--ros-args',
+            '-r', f'__node:={node.name}']
+    for name, value in node.parameters.items():
+        argv += ['-p', f'{name}:={_parameter_value(value)}']
+    return argv
+
+
+def _parameter_value(value: str | float | bool) -> str:
+    """Return a parameter value as ``-p`` text that ROS parses back to the same type and value."""
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, float):
+        return repr(value)
+    return _parameter_text(value)
+
+
+#: Plain words YAML (1.1, as ROS's parameter parser) reads as booleans or null.
+_YAML_WORDS = frozenset({'true', 'false', 'yes', 'no', 'on', 'off', 'y', 'n', 'null'})
 
 
 def _parameter_text(text: str) -> str:
     """
     Return a string as a ``-p name:=value`` value that ROS parses back as that string.
 
-    ROS parses the value as YAML: a plain path (a ``/`` and no special character) cannot be
-    read as anything but a string; anything else becomes a double-quoted YAML scalar with
-    every character outside printable ASCII escaped.
+    ROS parses the value as YAML: a plain path (a ``/`` and no special character) or a plain
+    name that YAML reads as itself (``sim_trikke``, not ``true`` or ``1e3``) cannot be read as
+    anything but a string; anything else becomes a double-quoted YAML scalar with every
+    character outside printable ASCII escaped.
     """
     if '/' in text and re.fullmatch(r'[A-Za-z0-9_./+-]+', text):
+        return text
+    if re.fullmatch(r'[A-Za-z_][A-Za-z0-9_]*', text) and text.lower() not in _YAML_WORDS:
         return text
 
     def escape(char: str) -> str:

@@ -1,10 +1,13 @@
 """
-Every Python package's imports are declared in its package.xml; no python3-* key goes unused.
+Every Python package's imports are declared in its package.xml; no python3-* key goes unused;
+every key resolves with rosdep on Jazzy.
 
 Reference: the import statements themselves (``ast`` over each package's sources, imports
 inside functions included, launch files too), mapped to rosdep keys. A module of another ROS
 package must be a ``<depend>``/``<exec_depend>``; a third-party module its ``python3-*`` key.
-Test sources count for ``<test_depend>``.
+Test sources count for ``<test_depend>``. The keys are checked against
+``rosdep_jazzy_keys.txt`` (Jazzy's ROS packages and rosdep's python.yaml keys); a module
+with no rosdep key (rosbags) is declared nowhere and the README says how to pip-install it.
 """
 
 from __future__ import annotations
@@ -24,9 +27,15 @@ PACKAGES = ('gait_mechanics', 'gait_common', 'gait_planner', 'gait_executor', 'g
 PYTHON_KEYS = {
     'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'sympy': 'python3-sympy',
     'matplotlib': 'python3-matplotlib', 'yaml': 'python3-yaml', 'serial': 'python3-serial',
-    'rosbags': 'python3-rosbags-pip', 'pytest': 'python3-pytest',
-    'hypothesis': 'python3-hypothesis',
+    'pytest': 'python3-pytest', 'hypothesis': 'python3-hypothesis',
 }
+#: Third-party modules without a rosdep key: pip-only, with the README's pip line.
+NO_ROSDEP_KEY = {'rosbags', 'mujoco'}
+ROOT = SRC.parents[1]
+KNOWN_KEYS_FILE = Path(__file__).with_name('rosdep_jazzy_keys.txt')
+#: The package.xml tags whose text is a rosdep key.
+KEY_TAGS = ('depend', 'exec_depend', 'test_depend', 'build_depend', 'buildtool_depend',
+            'build_export_depend', 'doc_depend')
 #: Modules that come with a declared key under another name.
 PROVIDED_BY = {'ament_flake8': 'ament_flake8', 'ament_pep257': 'ament_pep257',
                'launch': 'launch', 'launch_ros': 'launch_ros',
@@ -55,6 +64,8 @@ def _needed(package: str, modules: set[str]) -> set[str]:
     ros = {p.name for p in SRC.iterdir() if (p / 'package.xml').is_file()}
     keys = set()
     for module in modules - set(sys.stdlib_module_names) - {package, '__future__'}:
+        if module in NO_ROSDEP_KEY:
+            continue
         if module in PYTHON_KEYS:
             keys.add(PYTHON_KEYS[module])
         elif module in PROVIDED_BY:
@@ -98,6 +109,46 @@ def test_every_python_package_is_checked() -> None:
 
 def test_launch_files_are_among_the_checked_sources() -> None:
     launch = _imports(sorted((SRC / 'gait_bringup' / 'launch').glob('*.py')))
-    assert {'launch', 'launch_ros', 'gait_common'} <= launch
+    assert {'launch', 'launch_ros', 'gait_bringup'} <= launch  # its nodes: gait_bringup.suite
     run, _ = _declared('gait_bringup')
-    assert {'launch', 'launch_ros', 'gait_common'} <= run
+    assert {'launch', 'launch_ros'} <= run
+
+
+def _known_keys() -> set[str]:
+    keys = set()
+    for line in KNOWN_KEYS_FILE.read_text().splitlines():
+        key = line.split('#', 1)[0].strip()
+        if key:
+            keys.add(key)
+    return keys
+
+
+def _all_keys() -> dict[str, set[str]]:
+    """Return every package.xml's rosdep keys (all dependency tags), by package."""
+    out = {}
+    for xml in sorted(SRC.glob('*/package.xml')):
+        root = ET.parse(xml).getroot()
+        out[xml.parent.name] = {e.text.strip() for tag in KEY_TAGS for e in root.iter(tag)}
+    return out
+
+
+def test_every_key_resolves_with_rosdep_on_jazzy() -> None:
+    """A key is a workspace package or a known Jazzy key (rosdep would fail on any other)."""
+    workspace = {p.parent.name for p in SRC.glob('*/package.xml')}
+    known = _known_keys()
+    unknown = {f'{package}: {key}' for package, keys in _all_keys().items()
+               for key in keys - workspace - known}
+    assert not unknown, f'keys with no Jazzy rosdep entry: {sorted(unknown)}'
+    assert {'python3-numpy', 'rclpy', 'launch_ros', 'ament_index_python'} <= known
+
+
+def test_pip_only_modules_have_no_key_and_the_readme_says_how_to_install_them() -> None:
+    keys = set().union(*_all_keys().values())
+    assert not {k for k in keys if 'rosbags' in k or 'mujoco' in k}, sorted(keys)
+    readme = (ROOT / 'README.md').read_text()
+    pins = dict(line.split('==', 1) for line in
+                (ROOT / 'requirements' / 'python.txt').read_text().splitlines()
+                if '==' in line and not line.startswith('#'))
+    for module in sorted(NO_ROSDEP_KEY):
+        if module in pins:  # a dependency of the suite
+            assert f'pip install {module}=={pins[module].split()[0]}' in readme, module

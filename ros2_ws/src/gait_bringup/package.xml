@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <depend>gait_interfaces</depend>
   <depend>gait_mechanics</depend>
   <depend>gait_common</depend>

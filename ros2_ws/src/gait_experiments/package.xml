@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <depend>rcl_interfaces</depend>
   <depend>rosgraph_msgs</depend>
   <!-- The message types of the recorded suite topics (imported by name at run time). -->
@@ -23,8 +24,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- rosdep installs it with pip (key python3-rosbags-pip; see the README). -->
-  <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- rosbags (the bag library's MCAP/rosbag2 reader and type store) has no rosdep key:
+       install it with pip (README, "On a full ROS 2 Jazzy install"). -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -10,7 +10,6 @@ from __future__ import annotations
 from collections.abc import Iterator
 import contextlib
 import json
-import os
 from pathlib import Path
 import sys
 from typing import Any
@@ -25,32 +24,27 @@ class GaitctlError(RuntimeError):
 
 def find_executable(package: str, executable: str) -> Path:
     """
-    Return the installed executable ``lib/<package>/<executable>`` of an ament prefix.
+    Return the installed executable ``lib/<package>/<executable>`` of a package.
 
-    Searches every prefix of ``$AMENT_PREFIX_PATH`` and ``$COLCON_PREFIX_PATH`` (as
-    ``ros2 run`` does).
+    The package's prefix comes from the ament index (``get_package_prefix``, as ``ros2 run``
+    finds it).
 
-    :raises GaitctlError: When no prefix has it (lists the package's executables if found).
+    :raises GaitctlError: When the package is not installed or has no such executable (lists
+        the package's executables).
     """
-    prefixes: list[Path] = []
-    for var in ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH'):
-        for entry in os.environ.get(var, '').split(os.pathsep):
-            if entry:
-                prefixes.append(Path(entry))
-                prefixes.extend(p for p in Path(entry).glob('*') if var == 'COLCON_PREFIX_PATH')
-    known: set[str] = set()
-    for prefix in prefixes:
-        lib = prefix / 'lib' / package
-        candidate = lib / executable
-        if candidate.is_file():
-            return candidate
-        if lib.is_dir():
-            known.update(p.name for p in lib.iterdir() if p.is_file())
-    if known:
-        raise GaitctlError(f'package {package!r} has no executable {executable!r}; '
-                           f'executables: {", ".join(sorted(known))}.')
-    raise GaitctlError(f'package {package!r} not found on AMENT_PREFIX_PATH '
-                       '(source the workspace, or use scripts/env).')
+    from ament_index_python.packages import get_package_prefix, PackageNotFoundError
+
+    try:
+        lib = Path(get_package_prefix(package)) / 'lib' / package
+    except (PackageNotFoundError, ValueError, OSError):
+        raise GaitctlError(f'package {package!r} not found on AMENT_PREFIX_PATH '
+                           '(source the workspace, or use scripts/env).') from None
+    candidate = lib / executable
+    if candidate.is_file():
+        return candidate
+    known = sorted(p.name for p in lib.iterdir() if p.is_file()) if lib.is_dir() else []
+    raise GaitctlError(f'package {package!r} has no executable {executable!r}; '
+                       f'executables: {", ".join(known) or "none"}.')
 
 
 @contextlib.contextmanager

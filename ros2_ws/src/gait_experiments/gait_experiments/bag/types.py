@@ -2,14 +2,13 @@
 Message types of the suite for rosbags: the Jazzy type store plus ``gait_interfaces``.
 
 The suite's own messages (``gait_interfaces/msg/*``) are registered from their ``.msg``
-files, looked up in every prefix of ``AMENT_PREFIX_PATH`` (``share/gait_interfaces/msg``)
-and, as a fallback, in the source tree next to this package.
+files, in the package's share directory found through the ament index
+(``get_package_share_directory('gait_interfaces')/msg``).
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
-import os
 from pathlib import Path
 from typing import Any
 
@@ -26,17 +25,16 @@ _INTERFACE_PACKAGES = ('gait_interfaces',)
 
 
 def interface_msg_dirs(package: str = 'gait_interfaces') -> list[Path]:
-    """Return the directories holding ``package``'s ``.msg`` files, best first."""
-    found: list[Path] = []
-    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
-        if prefix:
-            candidate = Path(prefix) / 'share' / package / 'msg'
-            if candidate.is_dir():
-                found.append(candidate)
-    source = Path(__file__).resolve().parents[3] / package / 'msg'
-    if source.is_dir():
-        found.append(source)
-    return found
+    """Return the directories holding ``package``'s ``.msg`` files (none: not installed)."""
+    try:  # (lazily: the bag library runs without ROS, then without the suite's own types)
+        from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
+    except ImportError:
+        return []
+    try:
+        share = Path(get_package_share_directory(package))
+    except (PackageNotFoundError, ValueError, OSError):  # not installed, no ament index
+        return []
+    return [share / 'msg'] if (share / 'msg').is_dir() else []
 
 
 @lru_cache(maxsize=1)

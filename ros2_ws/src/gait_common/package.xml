@@ -3,7 +3,7 @@
 <package format="3">
   <name>gait_common</name>
   <version>0.1.0</version>
-  <description>What every node of the gait suite shares, without sympy: the robot-file loader and schema (robot_config) and the nodes' spin helper (gait_common.ros).</description>
+  <description>What every node of the gait suite shares, without sympy: the one robot-file schema (planner and hardware sections, one protocol list) and its loader and the nodes' spin helper (gait_common.ros).</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 

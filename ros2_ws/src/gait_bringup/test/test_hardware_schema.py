@@ -4,6 +4,7 @@ import copy
 from pathlib import Path
 
 from gait_common.hardware_schema import parse_hardware
+from gait_common.robot_config import parse_robot
 from gait_common.robot_file import RobotConfigError
 import pytest
 import yaml
@@ -91,3 +92,24 @@ def test_port_override():
     assert hw.port == 'loop://'
     with pytest.raises(RobotConfigError, match='port'):
         hw.with_port('')
+
+
+def _robot(robot: str) -> dict:
+    return yaml.safe_load((ROBOTS / f'{robot}.yaml').read_text())
+
+
+def test_loading_a_robot_file_validates_its_hardware_section():
+    data = _robot('lego_pivoting_snake')
+    data['hardware']['channels'][1]['channel'] = 40
+    with pytest.raises(RobotConfigError, match=r'^hardware\.channels\[1\]\.channel: must be in '
+                                               r'0\.\.23 for maestro, got 40\.$'):
+        parse_robot(data)
+
+
+def test_the_channels_follow_the_joints_base_variable_order():
+    data = _robot('lego_pivoting_snake')
+    data['joints'][0]['base_variable'], data['joints'][1]['base_variable'] = 'alpha2', 'alpha1'
+    config = parse_robot(data)
+    assert config.joint_names == ('joint2', 'joint1')
+    assert config.hardware.joint_names == ('joint2', 'joint1')
+    assert [c.channel for c in config.hardware.channels] == [1, 0]

@@ -84,6 +84,7 @@ def _ms(values: np.ndarray) -> str:
 def bench_plan(node: object, robots: list[str], calls: int) -> None:
     """Measure PlanGait round trips per robot (first library gait, 1 cycle)."""
     from gait_common.robot_config import load_robot
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import ListGaits, PlanGait
 
     proc = _start(_exe('gait_planner', 'planner_node'))
@@ -100,7 +101,8 @@ def bench_plan(node: object, robots: list[str], calls: int) -> None:
             if not gaits:
                 print(f'{robot:22s} no library gaits')
                 continue
-            request = PlanGait.Request(robot=robot, gait=gaits[0].name, cycles=1)
+            request = PlanGait.Request(
+                request=GaitRequest(robot=robot, gait=gaits[0].name, cycles=1))
             for _ in range(5):
                 first = _call(plan, request)
             if not first.success:

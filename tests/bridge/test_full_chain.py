@@ -75,6 +75,7 @@ def _interp(times: list[float], values: list[list[float]], t: float) -> list[flo
 
 @pytest.mark.parametrize('protocol', list(CASES))
 def test_gait_runs_through_the_bridge(protocol, tmp_path, ros_process, probe, wait_until):
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import PlanGait
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
@@ -105,7 +106,8 @@ def test_gait_runs_through_the_bridge(protocol, tmp_path, ros_process, probe, wa
         assert probe.last_diag()['protocol'] == protocol
         wait_until(lambda: probe.last_state() is not None, 10, what='joint states')
         answer = probe.call(PlanGait, '/gait_planner/plan_gait',
-                            PlanGait.Request(robot=robot, gait=gait, cycles=1, period=period),
+                            PlanGait.Request(request=GaitRequest(robot=robot, gait=gait, cycles=1,
+                                                                 period=period)),
                             timeout=60.0)
         assert answer.success, answer.message
         traj = answer.trajectory

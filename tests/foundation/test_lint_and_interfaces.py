@@ -18,15 +18,16 @@ def test_ruff_check_is_clean() -> None:
 
 
 def test_plan_gait_has_the_documented_fields() -> None:
-    from gait_interfaces.msg import GaitPrediction
+    from gait_interfaces.msg import GaitPrediction, GaitRequest
     from gait_interfaces.srv import PlanGait
     from nav_msgs.msg import Path as PathMsg
     from trajectory_msgs.msg import JointTrajectory
 
-    request = PlanGait.Request(robot='sim_floating_snake', gait='phi1', period=4.0, cycles=2,
-                               amplitude_scale=1.0, direction_goal='+theta',
-                               expressions=['sin(t)', 'cos(t)'])
-    assert request.cycles == 2 and request.expressions == ['sin(t)', 'cos(t)']
+    request = PlanGait.Request(request=GaitRequest(
+        robot='sim_floating_snake', gait='phi1', period=4.0, cycles=2, amplitude_scale=1.0,
+        direction_goal='+theta', expressions=['sin(t)', 'cos(t)']))
+    assert request.request.cycles == 2
+    assert request.request.expressions == ['sin(t)', 'cos(t)']
     response = PlanGait.Response()
     assert isinstance(response.trajectory, JointTrajectory)
     assert isinstance(response.predicted_path, PathMsg)
@@ -37,18 +38,67 @@ def test_plan_gait_has_the_documented_fields() -> None:
     assert {'success', 'message'} <= set(response.get_fields_and_field_types())
 
 
-def test_execute_gait_goal_matches_plan_gait_request() -> None:
+def test_plan_gait_and_execute_gait_share_one_gait_request() -> None:
     from gait_interfaces.action import ExecuteGait
     from gait_interfaces.srv import PlanGait
 
-    goal = set(ExecuteGait.Goal.get_fields_and_field_types())
-    request = set(PlanGait.Request.get_fields_and_field_types())
-    assert goal == request
+    # One message, not two copies kept equal: each carries a GaitRequest and nothing else.
+    for what in (PlanGait.Request, ExecuteGait.Goal):
+        assert what.get_fields_and_field_types() == {'request': 'gait_interfaces/GaitRequest'}
     feedback = set(ExecuteGait.Feedback.get_fields_and_field_types())
     assert {'cycle', 'progress', 'predicted_pose', 'measured_pose'} <= feedback
     result = set(ExecuteGait.Result.get_fields_and_field_types())
     assert {'success', 'message', 'predicted_net_displacement',
             'measured_net_displacement'} <= result
+
+
+def test_the_planner_reads_every_field_of_a_gait_request() -> None:
+    """A GaitRequest field the planner does not carry into its PlanRequest fails here."""
+    from dataclasses import fields
+
+    from gait_interfaces.msg import GaitRequest
+    from gait_planner.planner_node_msgs import request_from_msg
+    from gait_planner.planning import PlanRequest
+
+    assert set(GaitRequest.get_fields_and_field_types()) == {f.name for f in fields(PlanRequest)}
+    msg = GaitRequest(robot=' sim_trikke ', system='trikke', gait=' phi1', expressions=['t', '0'],
+                      period=2.5, cycles=7, amplitude_scale=0.5, direction_goal='+x ')
+    assert request_from_msg(msg) == PlanRequest(
+        robot='sim_trikke', system='trikke', gait='phi1', expressions=('t', '0'), period=2.5,
+        cycles=7, amplitude_scale=0.5, direction_goal='+x')
+
+
+def _documented_calls() -> list[tuple[str, str, str, str]]:
+    """Return (file, kind, interface type, YAML) of every ros2 service/action call in the docs."""
+    import re
+
+    call = re.compile(r'ros2 (service call|action send_goal) \S+ (gait_interfaces/\S+) "([^"]*)"')
+    found = []
+    for path in [ROOT / 'README.md', *sorted((ROOT / 'docs').glob('*.md'))]:
+        for match in call.finditer(path.read_text(encoding='utf-8')):
+            found.append((path.name, *match.groups()))
+    return found
+
+
+def test_documented_ros2_calls_fill_their_interfaces() -> None:
+    """Each YAML of a documented ``ros2 service call`` / ``action send_goal`` fills its type."""
+    import importlib
+
+    from rosidl_runtime_py.set_message import set_message_fields
+    import yaml
+
+    calls = _documented_calls()
+    kinds = {(kind, kind_type) for _, kind, kind_type, _ in calls}
+    assert ('service call', 'gait_interfaces/srv/PlanGait') in kinds
+    assert ('action send_goal', 'gait_interfaces/action/ExecuteGait') in kinds
+    for name, kind, type_name, text in calls:
+        package, sub, cls = type_name.split('/')
+        interface = getattr(importlib.import_module(f'{package}.{sub}'), cls)
+        message = interface.Request() if kind == 'service call' else interface.Goal()
+        try:  # a flat {robot: ..., gait: ...} for PlanGait or ExecuteGait fails here
+            set_message_fields(message, yaml.safe_load(text))
+        except (AttributeError, TypeError, ValueError) as exc:
+            raise AssertionError(f'{name}: {kind} {type_name} "{text}": {exc}') from exc
 
 
 def test_executor_state_carries_timing_statistics() -> None:

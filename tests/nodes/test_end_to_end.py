@@ -32,7 +32,7 @@ class Probe:
     def __init__(self, context, name='e2e_probe'):
         import rclpy
         from gait_interfaces.action import ExecuteGait
-        from gait_interfaces.msg import ExecutorState
+        from gait_interfaces.msg import ExecutorState, GaitRequest
         from nav_msgs.msg import Odometry
         from rclpy.action import ActionClient
         from rclpy.executors import SingleThreadedExecutor
@@ -53,7 +53,8 @@ class Probe:
         self.node.create_subscription(ExecutorState, '/gait_executor/state',
                                       self.states.append, 10)
         self.client = ActionClient(self.node, ExecuteGait, '/gait_planner/execute_gait')
-        self.goal_type = ExecuteGait.Goal
+        # An ExecuteGait goal of GaitRequest fields.
+        self.goal_type = lambda **fields: ExecuteGait.Goal(request=GaitRequest(**fields))
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self._calls: queue.Queue = queue.Queue()

@@ -35,13 +35,15 @@ class _Handle:
     """The parts of a ServerGoalHandle the server uses before planning."""
 
     def __init__(self):
+        from gait_interfaces.msg import GaitRequest
         from gait_interfaces.action import ExecuteGait
         from unique_identifier_msgs.msg import UUID
 
         self.aborted = False
         self.is_cancel_requested = False
         self.is_active = True
-        self.request = ExecuteGait.Goal(gait='KD_phi1')  # for the running robot
+        # For the running robot (the goal names none).
+        self.request = ExecuteGait.Goal(request=GaitRequest(gait='KD_phi1'))
         self.goal_id = UUID(uuid=list(uuid.uuid4().bytes))
 
     def abort(self):

@@ -19,6 +19,7 @@ _FLOATS = st.one_of(st.sampled_from([0.0, 1.0, 3.0, -1.0, math.nan, math.inf, 1e
 
 def test_fifty_random_plan_requests_are_answered(ros_process, rclpy_context):
     import rclpy
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import PlanGait
     from rclpy.executors import SingleThreadedExecutor
 
@@ -37,9 +38,9 @@ def test_fifty_random_plan_requests_are_answered(ros_process, rclpy_context):
                expressions=_EXPRS, period=_FLOATS, cycles=st.integers(0, 2 ** 32 - 1),
                amplitude=_FLOATS, goal=st.one_of(st.sampled_from(['', '+x', '-theta']), _TEXT))
         def one(robot, system, gait, expressions, period, cycles, amplitude, goal):
-            request = PlanGait.Request(robot=robot, system=system, gait=gait,
-                                       expressions=expressions, period=period, cycles=cycles,
-                                       amplitude_scale=amplitude, direction_goal=goal)
+            request = PlanGait.Request(request=GaitRequest(
+                robot=robot, system=system, gait=gait, expressions=expressions, period=period,
+                cycles=cycles, amplitude_scale=amplitude, direction_goal=goal))
             future = client.call_async(request)
             executor.spin_until_future_complete(future, timeout_sec=30.0)
             assert future.done(), f'no answer to {request}'

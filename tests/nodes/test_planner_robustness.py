@@ -83,6 +83,7 @@ class _Handle:
 
 
 def test_a_goal_for_another_robot_is_refused_and_preempts_nothing(rclpy_context, wait_until):
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.action import ExecuteGait
     from rclpy.parameter import Parameter
 
@@ -95,7 +96,7 @@ def test_a_goal_for_another_robot_is_refused_and_preempts_nothing(rclpy_context,
     release = threading.Event()
 
     def body(handle, serial):  # stands in for planning and following the executor
-        started.append(handle.request.gait)
+        started.append(handle.request.request.gait)
         while serial == server._newest and not release.is_set():
             time.sleep(0.005)
         return server._preempted(handle, None, 'while running')
@@ -110,7 +111,8 @@ def test_a_goal_for_another_robot_is_refused_and_preempts_nothing(rclpy_context,
                 name, (handle, server.execute_callback(handle)))))
             threads[0].start()
 
-        server.handle_accepted_callback(_Handle(ExecuteGait.Goal(cycles=1, **goal), execute))
+        goal_msg = ExecuteGait.Goal(request=GaitRequest(cycles=1, **goal))
+        server.handle_accepted_callback(_Handle(goal_msg, execute))
         return threads[0]
 
     try:
@@ -138,6 +140,7 @@ def test_a_goal_for_another_robot_is_refused_and_preempts_nothing(rclpy_context,
 
 
 def test_callbacks_answer_when_the_core_or_a_conversion_fails(rclpy_context, monkeypatch):
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import ListGaits, PlanGait
     from gait_planner import planner_node, planning
     from gait_planner.planner_node import PlannerNode
@@ -151,20 +154,21 @@ def test_callbacks_answer_when_the_core_or_a_conversion_fails(rclpy_context, mon
             patch.setattr(planning, 'known_systems', broken)
             patch.setattr(planner_node, 'trajectory_msg', broken)
             listing = node.list_gaits_callback(ListGaits.Request(), ListGaits.Response())
-            plan = node.plan_gait_callback(PlanGait.Request(robot='sim_trikke', gait='phi1',
-                                                            cycles=1), PlanGait.Response())
+            plan = node.plan_gait_callback(PlanGait.Request(request=GaitRequest(
+                robot='sim_trikke', gait='phi1', cycles=1)), PlanGait.Response())
         for answer, what in ((listing, 'list_gaits'), (plan, 'plan_gait')):
             assert answer.success is False
             assert answer.message.startswith(f'internal error in {what}: RuntimeError(')
             assert len(answer.message) <= planning.MESSAGE_LIMIT + 100
-        good = node.plan_gait_callback(PlanGait.Request(robot='sim_trikke', gait='phi1',
-                                                        cycles=1), PlanGait.Response())
+        good = node.plan_gait_callback(PlanGait.Request(request=GaitRequest(
+            robot='sim_trikke', gait='phi1', cycles=1)), PlanGait.Response())
         assert good.success, good.message
     finally:
         node.destroy_node()
 
 
 def test_allowed_robot_dirs_lets_requests_name_files_there_only(rclpy_context, tmp_path):
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import ListGaits, PlanGait
     from rclpy.parameter import Parameter
 
@@ -181,7 +185,8 @@ def test_allowed_robot_dirs_lets_requests_name_files_there_only(rclpy_context, t
         node = PlannerNode(context=rclpy_context, parameter_overrides=overrides)
         try:
             answers = [node.plan_gait_callback(
-                PlanGait.Request(robot=str(path), gait='phi1', cycles=1), PlanGait.Response())
+                PlanGait.Request(request=GaitRequest(robot=str(path), gait='phi1', cycles=1)),
+                PlanGait.Response())
                 for path in (mine, secret)]
             listing = node.list_gaits_callback(ListGaits.Request(robot=str(mine)),
                                                ListGaits.Response())
@@ -216,6 +221,7 @@ def _call(node, srv_type, name, request, timeout=30.0):
 def test_a_peer_cannot_read_files_through_plan_or_list_over_dds(ros_process, rclpy_context,
                                                                 tmp_path):
     import rclpy
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import ListGaits, PlanGait
 
     secret = tmp_path / 'robot.yaml'
@@ -225,7 +231,7 @@ def test_a_peer_cannot_read_files_through_plan_or_list_over_dds(ros_process, rcl
     try:
         for path in ('/etc/passwd', str(secret)):
             plan = _call(node, PlanGait, '/gait_planner/plan_gait',
-                         PlanGait.Request(robot=path, gait='phi1', cycles=1))
+                         PlanGait.Request(request=GaitRequest(robot=path, gait='phi1', cycles=1)))
             listing = _call(node, ListGaits, '/gait_planner/list_gaits',
                             ListGaits.Request(robot=path))
             for answer in (plan, listing):
@@ -234,7 +240,8 @@ def test_a_peer_cannot_read_files_through_plan_or_list_over_dds(ros_process, rcl
                 assert 'root:' not in answer.message and SECRET not in answer.message
         # Unbounded request text comes back capped.
         answer = _call(node, PlanGait, '/gait_planner/plan_gait',
-                       PlanGait.Request(robot='sim_trikke', gait='g' * 1_000_000, cycles=1))
+                       PlanGait.Request(request=GaitRequest(
+                           robot='sim_trikke', gait='g' * 1_000_000, cycles=1)))
         assert answer.success is False and '(1000000 characters)' in answer.message
         assert len(answer.message) < 1000
         assert proc.alive()

@@ -27,6 +27,7 @@ def _call(node, srv_type, name, request, timeout=15.0):
 def test_planner_lists_systems_and_robots_and_rejects_unknown_robot(ros_process,
                                                                     rclpy_context):
     import rclpy
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import ListGaits, PlanGait
 
     proc = ros_process('gait_planner', 'planner_node')
@@ -36,13 +37,14 @@ def test_planner_lists_systems_and_robots_and_rejects_unknown_robot(ros_process,
         assert 'vi_snakeboard' in listing.systems and 'floating_snake' in listing.systems
         assert 'sim_vi_snakeboard' in listing.robots and 'lego_pivoting_snake' in listing.robots
         answer = _call(node, PlanGait, '/gait_planner/plan_gait',
-                       PlanGait.Request(robot='no_such_robot', gait='x', cycles=1))
+                       PlanGait.Request(request=GaitRequest(robot='no_such_robot', gait='x',
+                                                            cycles=1)))
         assert answer.success is False
         assert "unknown robot 'no_such_robot'" in answer.message
         assert 'sim_vi_snakeboard' in answer.message
         # The node keeps serving after a failure.
         again = _call(node, PlanGait, '/gait_planner/plan_gait',
-                      PlanGait.Request(system='unicycle', gait='x', cycles=1))
+                      PlanGait.Request(request=GaitRequest(system='unicycle', gait='x', cycles=1)))
         assert again.success is False and "unknown system 'unicycle'" in again.message
         time.sleep(0.1)
         assert proc.alive()
@@ -53,6 +55,7 @@ def test_planner_lists_systems_and_robots_and_rejects_unknown_robot(ros_process,
 def test_an_unexpected_error_is_answered_and_the_node_keeps_serving(rclpy_context,
                                                                    monkeypatch):
     # In-process: the node's callbacks themselves, with the core failing unexpectedly once.
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import ListGaits, PlanGait
     from gait_planner import planning
     from gait_planner.planner_node import PlannerNode
@@ -67,17 +70,17 @@ def test_an_unexpected_error_is_answered_and_the_node_keeps_serving(rclpy_contex
             patch.setattr(planning, 'plan_gait', broken)
             listing = node.list_gaits_callback(ListGaits.Request(), ListGaits.Response())
             plan = node.plan_gait_callback(
-                PlanGait.Request(robot='sim_trikke', gait='phi1', cycles=1),
+                PlanGait.Request(request=GaitRequest(robot='sim_trikke', gait='phi1', cycles=1)),
                 PlanGait.Response())
         assert listing.success is False and 'internal error in list_gaits' in listing.message
         assert 'disk on fire' in listing.message
         assert plan.success is False and 'internal error in plan_gait' in plan.message
         # A request's own fault is answered with the planner's message, and then it serves.
-        bad = node.plan_gait_callback(PlanGait.Request(robot='no_such_robot', gait='x',
-                                                       cycles=1), PlanGait.Response())
+        bad = node.plan_gait_callback(PlanGait.Request(request=GaitRequest(
+            robot='no_such_robot', gait='x', cycles=1)), PlanGait.Response())
         assert bad.success is False and 'no_such_robot' in bad.message
-        good = node.plan_gait_callback(PlanGait.Request(robot='sim_trikke', gait='phi1',
-                                                        cycles=1), PlanGait.Response())
+        good = node.plan_gait_callback(PlanGait.Request(request=GaitRequest(
+            robot='sim_trikke', gait='phi1', cycles=1)), PlanGait.Response())
         assert good.success, good.message
         assert len(good.trajectory.points) > 10
     finally:

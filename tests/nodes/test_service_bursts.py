@@ -35,6 +35,7 @@ def test_a_burst_of_twenty_clients_is_answered_in_full(ros_process, rclpy_contex
     gaitctl does, and no more than two of twenty may need it.
     """
     import rclpy
+    from gait_interfaces.msg import GaitRequest
     from gait_interfaces.srv import PlanGait
     from rclpy.executors import SingleThreadedExecutor
 
@@ -54,8 +55,8 @@ def test_a_burst_of_twenty_clients_is_answered_in_full(ros_process, rclpy_contex
             assert client.wait_for_service(timeout_sec=30.0), 'plan_gait did not appear'
 
         def request(i):
-            return PlanGait.Request(robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1,
-                                    period=2.0 + 0.01 * i)
+            return PlanGait.Request(request=GaitRequest(
+                robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1, period=2.0 + 0.01 * i))
 
         futures = [client.call_async(request(i)) for i, client in enumerate(clients)]
         wait(futures, 60.0)

@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/GaitInfo.msg"
   "msg/GaitPrediction.msg"
   "msg/ExecutorState.msg"
+  "msg/GaitRequest.msg"
   "srv/PlanGait.srv"
   "srv/ListGaits.srv"
   "action/ExecuteGait.action"

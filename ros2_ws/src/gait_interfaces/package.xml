@@ -3,7 +3,7 @@
 <package format="3">
   <name>gait_interfaces</name>
   <version>0.1.0</version>
-  <description>Messages, services and actions of the gait planning suite: PlanGait, ListGaits, ExecuteGait, GaitInfo, GaitPrediction, ExecutorState.</description>
+  <description>Messages, services and actions of the gait planning suite: PlanGait, ListGaits, ExecuteGait, GaitRequest, GaitInfo, GaitPrediction, ExecutorState.</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -67,12 +67,11 @@ def test_values_outside_what_the_verb_can_take_are_usage_errors(argv, needle, ca
     assert last.startswith(f'gaitctl {argv[0]}: error: ') and needle in last, err
 
 
-def test_fill_request_keeps_the_cycles_as_given():
-    from gait_interfaces.srv import PlanGait
-    from gait_bringup.gaitctl.plan import fill_request
+def test_gait_request_keeps_the_cycles_as_given():
+    from gait_bringup.gaitctl.plan import gait_request
 
     args = _parse('plan', 'sim_snakeboard', 'KD_phi1', '--cycles', '4294967295')
-    assert fill_request(PlanGait.Request(), args).cycles == 4294967295
+    assert gait_request(args).cycles == 4294967295
 
 
 def _bag(tmp_path):

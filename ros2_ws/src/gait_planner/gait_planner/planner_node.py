@@ -21,6 +21,7 @@ import threading
 import time
 from typing import Any, TypeVar
 
+from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import GaitPrediction
 from gait_interfaces.srv import ListGaits, PlanGait
 from gait_planner import planning
@@ -123,13 +124,13 @@ class PlannerNode(Node):
             allowed_robot_dirs=tuple(
                 self.get_parameter_or('allowed_robot_dirs', None).value or ()))
 
-    def execution_request(self, goal: Any) -> planning.PlanRequest:
+    def execution_request(self, goal: ExecuteGait.Goal) -> planning.PlanRequest:
         """
         Return the PlanRequest of an ExecuteGait goal, for the robot this node drives.
 
         :raises planning.PlanError: When the goal names another robot or system.
         """
-        return planning.for_running_robot(request_from_msg(goal), self.settings())
+        return planning.for_running_robot(request_from_msg(goal.request), self.settings())
 
     # --- callbacks ----------------------------------------------------------------------
     def joint_state_callback(self, msg: JointState) -> None:
@@ -217,7 +218,7 @@ class PlannerNode(Node):
                            response: PlanGait.Response) -> PlanGait.Response:
         """Answer ~/plan_gait: validate, plan and predict; success=False with a message else."""
         def compute() -> planning.Plan:
-            plan = self.make_plan(request_from_msg(request))
+            plan = self.make_plan(request_from_msg(request.request))
             stamp = self.get_clock().now().to_msg()
             response.trajectory = trajectory_msg(plan)
             response.predicted_path = path_msg(plan, stamp)

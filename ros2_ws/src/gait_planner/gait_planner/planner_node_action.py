@@ -452,7 +452,9 @@ class ExecuteGaitServer:
                 break
             time.sleep(0.05)
         try:
-            plan = self.node.make_plan((self._goal_request or request_from_msg)(handle.request))
+            goal = handle.request
+            plan = self.node.make_plan(self._goal_request(goal) if self._goal_request
+                                       else request_from_msg(goal.request))
         except planning.PlanError as exc:
             return self._fail(handle, str(exc))
         if serial != self._newest:  # superseded while planning: it never moves the robot

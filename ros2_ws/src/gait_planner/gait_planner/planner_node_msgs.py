@@ -6,7 +6,7 @@ import math
 from typing import Any
 
 from builtin_interfaces.msg import Duration, Time
-from gait_interfaces.msg import GaitInfo, GaitPrediction
+from gait_interfaces.msg import GaitInfo, GaitPrediction, GaitRequest
 from gait_planner import planning
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -23,8 +23,8 @@ def duration_msg(seconds: float) -> Duration:
     return Duration(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
-def request_from_msg(msg: Any) -> planning.PlanRequest:
-    """Return the PlanRequest of a PlanGait request or an ExecuteGait goal."""
+def request_from_msg(msg: GaitRequest) -> planning.PlanRequest:
+    """Return the PlanRequest of a GaitRequest (of a PlanGait request or an ExecuteGait goal)."""
     return planning.PlanRequest(
         robot=str(msg.robot).strip(), system=str(msg.system).strip(),
         gait=str(msg.gait).strip(), expressions=tuple(str(e) for e in msg.expressions),

@@ -20,7 +20,7 @@ import time
 from typing import Any
 
 from gait_bringup.gaitctl._ros import GaitctlError, message_to_dict, print_json, ros_node
-from gait_bringup.gaitctl.plan import add_request_arguments, fill_request
+from gait_bringup.gaitctl.plan import add_request_arguments, gait_request
 
 __all__ = ['FEEDBACK_SILENCE', 'RECORDER_START_TIMEOUT', 'execute', 'progress_bar',
            'register']
@@ -239,7 +239,7 @@ def _run_goal(node: Any, client: Any, args: argparse.Namespace, deadline: float)
         last_line[0] = line
 
     try:
-        goal = fill_request(ExecuteGait.Goal(), args)
+        goal = ExecuteGait.Goal(request=gait_request(args))
         send = client.send_goal_async(goal, feedback_callback=on_feedback)
         # Ctrl-C before the answer still cancels the goal once it is accepted.
         interrupted = not _spin_until(executor, send, _remaining(deadline, 30.0))

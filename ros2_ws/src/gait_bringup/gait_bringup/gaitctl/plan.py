@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING
 
 from gait_bringup.gaitctl._args import count, node_name, seconds
 from gait_bringup.gaitctl._ros import ask_planner
 from gait_bringup.gaitctl.list import split_target
 
-__all__ = ['add_request_arguments', 'fill_request', 'plan', 'register']
+if TYPE_CHECKING:
+    from gait_interfaces.msg import GaitRequest
+
+__all__ = ['add_request_arguments', 'gait_request', 'plan', 'register']
 
 
 def add_request_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,9 +34,12 @@ def add_request_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--timeout', type=seconds, default=30.0, help='seconds to wait')
 
 
-def fill_request(request: Any, args: argparse.Namespace) -> Any:
-    """Fill a PlanGait request or an ExecuteGait goal from the parsed arguments."""
+def gait_request(args: argparse.Namespace) -> GaitRequest:
+    """Return the GaitRequest (of a PlanGait request or an ExecuteGait goal) of the arguments."""
+    from gait_interfaces.msg import GaitRequest
+
     robot, system = split_target(args.target)
+    request = GaitRequest()
     request.robot = robot
     request.system = system
     request.gait = args.gait
@@ -60,7 +66,7 @@ def plan(args: argparse.Namespace) -> int:
     from gait_interfaces.srv import PlanGait
 
     response, code = ask_planner('plan', PlanGait, f'{args.planner}/plan_gait',
-                                 fill_request(PlanGait.Request(), args), args.timeout,
+                                 PlanGait.Request(request=gait_request(args)), args.timeout,
                                  args.json)
     if code is not None:
         return code

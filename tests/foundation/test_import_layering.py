@@ -257,9 +257,11 @@ def test_common_uses_only_the_light_modules_of_mechanics() -> None:
 
 
 def test_planning_is_ros_free() -> None:
+    # The planner (gait_planner.planner) and its planning* modules; the nodes are planner_node*.
     _, edges = _graph()
     bad = sorted({f'{e.source}:{e.line} imports {e.target}' for e in edges
-                  if e.source.startswith('gait_planner.planning') and _is_ros(e.target)})
+                  if (e.source == 'gait_planner.planner'
+                      or e.source.startswith('gait_planner.planning')) and _is_ros(e.target)})
     assert not bad, '\n'.join(bad)
 
 

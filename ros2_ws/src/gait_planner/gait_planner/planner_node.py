@@ -53,6 +53,7 @@ class PlannerNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('gait_planner', **kwargs)
         self._declare_parameters()
+        self._planner = planning.Planner(self.settings())  # its caches serve every request
         self._lock = threading.Lock()
         self._joint_state: dict[str, float] = {}
         self._joint_stamp = 0.0
@@ -86,7 +87,7 @@ class PlannerNode(Node):
     def _warm_up(self, robot: str) -> None:
         """Compile the robot's model and simulate its library gaits (in the background)."""
         try:
-            planning.warm_up(robot)
+            self.planner().warm_up()
         except Exception as exc:  # a bad robot file is reported again on every request
             self.get_logger().warning(f'robot {robot!r} not ready: {exc}')
 
@@ -124,13 +125,17 @@ class PlannerNode(Node):
             allowed_robot_dirs=tuple(
                 self.get_parameter_or('allowed_robot_dirs', None).value or ()))
 
+    def planner(self) -> planning.Planner:
+        """Return the planner with the node's current parameters (and the shared caches)."""
+        return self._planner.with_overrides(self.settings())
+
     def execution_request(self, goal: ExecuteGait.Goal) -> planning.PlanRequest:
         """
         Return the PlanRequest of an ExecuteGait goal, for the robot this node drives.
 
         :raises planning.PlanError: When the goal names another robot or system.
         """
-        return planning.for_running_robot(request_from_msg(goal.request), self.settings())
+        return self.planner().for_running_robot(request_from_msg(goal.request))
 
     # --- callbacks ----------------------------------------------------------------------
     def joint_state_callback(self, msg: JointState) -> None:
@@ -163,8 +168,7 @@ class PlannerNode(Node):
         def compute() -> planning.GaitListing:
             response.systems = list(planning.known_systems())
             response.robots = list(planning.known_robots())
-            listing = planning.list_gaits(request.robot, request.system,
-                                          overrides=self.settings())
+            listing = self.planner().list_gaits(request.robot, request.system)
             response.gaits = [gait_info_msg(g) for g in listing.gaits]
             return listing
 
@@ -211,8 +215,8 @@ class PlannerNode(Node):
         :raises planning.PlanError: When the request is invalid or cannot be planned.
         """
         motion = self._action.motion.measured() if self._action is not None else None
-        return planning.plan_gait(request, current_joints=self.current_joints(),
-                                  overrides=self.settings(), motion=motion)
+        return self.planner().plan(request, current_joints=self.current_joints(),
+                                   motion=motion)
 
     def plan_gait_callback(self, request: PlanGait.Request,
                            response: PlanGait.Response) -> PlanGait.Response:

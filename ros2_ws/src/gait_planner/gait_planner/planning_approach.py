@@ -16,8 +16,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 import math
-from typing import Any
 
+from gait_common.robot_config import RobotConfig
 import numpy as np
 
 __all__ = ['Approach', 'Departure', 'JointSpec', 'approach', 'departure', 'quintic',
@@ -45,7 +45,7 @@ class JointSpec:
                    inf.copy())
 
     @classmethod
-    def from_robot(cls, config: Any) -> JointSpec:
+    def from_robot(cls, config: RobotConfig) -> JointSpec:
         """Return the joints of a gait_bringup RobotConfig."""
         js = config.joints
         return cls(tuple(j.name for j in js), np.array([j.gain for j in js]),

@@ -1,8 +1,10 @@
 """
-Records of gait planning: the request, the node's overrides, gait listings, the plan, errors.
+The records of gait planning, in the order a request flows through the planner.
 
-Defined here so that :mod:`gait_planner.planning` (trajectory building) and
-:mod:`gait_planner.planning_select` (target resolution and gait choice) share them; import
+:class:`PlanRequest` (a gait_interfaces/GaitRequest) -> :class:`Target` (the resolved robot
+or system) -> :class:`GaitChoice` (the gait and how it was chosen) -> :class:`UnitGrid` (its
+path on the check grid) -> :class:`Plan` (knots and prediction); or a :class:`PlanError`.
+Frozen records without behaviour; :class:`gait_planner.planner.Planner` makes them. Import
 them from :mod:`gait_planner.planning`.
 """
 
@@ -10,13 +12,19 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
 
 from gait_common.text import ECHO_LIMIT, elide
+from gait_mechanics.gaits import Gait
+from gait_mechanics.simulate import SimulationResult
+import numpy as np
+
+from gait_planner.planning_approach import JointSpec
 
 __all__ = [
     'ECHO_LIMIT',
     'MESSAGE_LIMIT',
+    'GaitCacheKey',
+    'GaitChoice',
     'GaitListing',
     'GaitSummary',
     'MeasuredMotion',
@@ -24,6 +32,8 @@ __all__ = [
     'PlanError',
     'PlanRequest',
     'PlannerOverrides',
+    'Target',
+    'UnitGrid',
     'elide',
 ]
 
@@ -37,7 +47,7 @@ class PlanError(ValueError):
 
 @dataclass(frozen=True)
 class PlanRequest:
-    """The fields of a gait_interfaces/PlanGait request (and of an ExecuteGait goal)."""
+    """The fields of a gait_interfaces/GaitRequest (PlanGait's request, ExecuteGait's goal)."""
 
     robot: str = ''
     system: str = ''
@@ -82,6 +92,58 @@ class MeasuredMotion:
 
 
 @dataclass(frozen=True)
+class Target:
+    """
+    What a request plans for: the system, its model inputs, joints and planner settings.
+
+    ``robot`` is '' for a bare system, whose ``joints`` are then None (the base variables).
+    """
+
+    robot: str
+    system: str
+    params: tuple[tuple[str, float], ...]
+    parameter_set: str | None
+    joints: JointSpec | None
+    default_period: float
+    knot_spacing: float
+    max_cycles: int
+
+
+#: What identifies a gait in the planner's caches (with the model's system and parameters):
+#: (library name, reversed, amplitude scale) or ('expressions', expressions, scale).
+GaitCacheKey = tuple[str, bool | tuple[str, ...], float]
+
+
+@dataclass(frozen=True)
+class GaitChoice:
+    """
+    The gait a request asks for, at period 2*pi and the request's amplitude.
+
+    :param gait: the gait (cycle phase = time at period 2*pi).
+    :param label: how it was chosen, for the plan's message ("planned 'phi1'", or the direction
+        goal's choice with its alignment).
+    :param key: its cache key (:data:`GaitCacheKey`).
+    :param cycle: its one-cycle simulation from rest, when the choice needed it (a direction
+        goal compares the candidates' net motion); None until the planner simulates it.
+    """
+
+    gait: Gait
+    label: str
+    key: GaitCacheKey
+    cycle: SimulationResult | None = None
+
+
+@dataclass(frozen=True)
+class UnitGrid:
+    """A gait at period 2*pi on the planner's check grid: phases s (the times at period 2*pi)."""
+
+    s: np.ndarray
+    r: np.ndarray
+    r_dot: np.ndarray
+    r_ddot: np.ndarray
+
+
+@dataclass(frozen=True)
 class GaitSummary:
     """One library gait as gait_interfaces/GaitInfo describes it."""
 
@@ -97,7 +159,7 @@ class GaitSummary:
 
 @dataclass(frozen=True)
 class GaitListing:
-    """The answer of :func:`list_gaits`."""
+    """The answer of :meth:`gait_planner.planner.Planner.list_gaits`."""
 
     gaits: tuple[GaitSummary, ...]
     message: str = ''
@@ -120,28 +182,28 @@ class Plan:
     gait: str
     message: str
     joint_names: tuple[str, ...]
-    times: Any
-    positions: Any
-    velocities: Any
-    accelerations: Any
+    times: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    accelerations: np.ndarray
     approach_duration: float
     period: float
     cycles: int
     fiber_coordinates: tuple[str, ...]
     group: str
-    path_times: Any
-    path_poses: Any
+    path_times: np.ndarray
+    path_poses: np.ndarray
     net_displacement_per_cycle: tuple[float, ...]
     net_displacement: tuple[float, ...]
     i_geo: tuple[float, ...]
     i_dyn: tuple[float, ...]
     gait_type: str
     min_singular_distance: float
-    cycle_poses: Any = field(default=None)
+    cycle_poses: np.ndarray | None = None
     #: Seconds from the end of the last cycle to rest (the departure segment).
     departure_duration: float = 0.0
     #: Predicted displacement of each cycle, g_k^-1 g_(k+1) (cycles, l).
-    cycle_displacements: Any = field(default=None)
+    cycle_displacements: np.ndarray | None = None
     #: Scaled momentum rho the prediction starts from (eq. 5.9; from the measured motion).
     initial_momentum: tuple[float, ...] = ()
     #: Predicted body velocity xi at the end: nonzero when the body keeps gliding.

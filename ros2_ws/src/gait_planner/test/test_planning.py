@@ -9,6 +9,7 @@ import math
 
 from gait_common.robot_config import list_robots, load_robot
 from gait_planner import planning as P  # noqa: N812
+from gait_planner import planning_trajectory
 from gait_mechanics.gaits import get_gait, library_gaits
 from gait_mechanics.model import load_model
 from gait_mechanics.simulate import simulate
@@ -17,6 +18,9 @@ import numpy as np
 import pytest
 
 ROBOTS = list_robots()
+
+#: One planner for the module's tests: its caches serve them all, as a node's do.
+PLANNER = P.Planner()
 
 
 def _zeros(robot):
@@ -28,7 +32,7 @@ def _zeros(robot):
 def _plan(**kw):
     robot = kw.get('robot', '')
     joints = kw.pop('joints', _zeros(robot) if robot else None)
-    return P.plan_gait(P.PlanRequest(**kw), current_joints=joints)
+    return PLANNER.plan(P.PlanRequest(**kw), current_joints=joints)
 
 
 @pytest.mark.parametrize('robot', ROBOTS)
@@ -188,12 +192,12 @@ def test_reversed_library_gait_by_name_undoes_a_kinematic_gait():
 
 
 def test_list_gaits_for_robot_and_system():
-    listing = P.list_gaits('sim_trikke', '')
+    listing = PLANNER.list_gaits('sim_trikke', '')
     assert [g.name for g in listing.gaits] == [s.name for s in library_gaits('trikke')]
     assert all(g.system == 'trikke' for g in listing.gaits)
-    assert P.list_gaits('', '').gaits == ()
+    assert PLANNER.list_gaits('', '').gaits == ()
     with pytest.raises(P.PlanError, match='unknown system'):
-        P.list_gaits('', 'unicycle')
+        PLANNER.list_gaits('', 'unicycle')
 
 
 _NAMES = st.sampled_from(['', 'sim_trikke', 'lego_pivoting_snake', 'sim_vi_snakeboard',
@@ -220,7 +224,7 @@ def test_random_requests_are_answered_without_crashing(
                             expressions=tuple(expressions), period=period, cycles=cycles,
                             amplitude_scale=amplitude, direction_goal=goal)
     try:
-        plan = P.plan_gait(request, current_joints={'joint1': 0.0, 'joint2': 0.0})
+        plan = PLANNER.plan(request, current_joints={'joint1': 0.0, 'joint2': 0.0})
     except P.PlanError as exc:
         assert str(exc)
     else:
@@ -228,46 +232,77 @@ def test_random_requests_are_answered_without_crashing(
 
 
 def test_cached_check_grid_is_the_gait_on_its_grid_and_read_only():
-    from gait_planner.planning_select import resolve, select_gait, target_model, unit_grid
-
-    target = resolve('lego_pivoting_snake', '', P.PlannerOverrides())
-    model = target_model(target)
+    planner = P.Planner()
+    target = planner.target('lego_pivoting_snake')
+    model = planner.model(target)
     request = P.PlanRequest(robot='lego_pivoting_snake', gait='phi1', cycles=1)
-    gait, _, key = select_gait(request, target, model, 1.0)
-    grid = unit_grid(model, gait, key)
-    assert unit_grid(model, gait, key) is grid  # cached
-    np.testing.assert_array_equal(grid.r, gait.r(grid.s))
-    np.testing.assert_array_equal(grid.r_ddot, gait.r_ddot(grid.s))
+    choice = planner.choose(request, target, model, 1.0)
+    assert choice.key == ('phi1', False, 1.0) and choice.cycle is None
+    grid = planner.unit_grid(model, choice)
+    assert planner.unit_grid(model, choice) is grid  # cached
+    np.testing.assert_array_equal(grid.r, choice.gait.r(grid.s))
+    np.testing.assert_array_equal(grid.r_ddot, choice.gait.r_ddot(grid.s))
     with pytest.raises(ValueError):
         grid.r[0, 0] = 1.0
     # A plan after plans of the same gait at other scales and periods is unchanged.
-    first = P.plan_gait(request)
-    P.plan_gait(P.PlanRequest(robot='lego_pivoting_snake', gait='phi1', cycles=2,
-                              amplitude_scale=0.5, period=9.0))
-    again = P.plan_gait(request)
+    first = planner.plan(request)
+    planner.plan(P.PlanRequest(robot='lego_pivoting_snake', gait='phi1', cycles=2,
+                               amplitude_scale=0.5, period=9.0))
+    again = planner.plan(request)
     np.testing.assert_array_equal(first.positions, again.positions)
     np.testing.assert_array_equal(first.path_poses, again.path_poses)
+
+
+def test_a_direction_goal_carries_the_simulated_cycle_it_was_chosen_by():
+    planner = P.Planner()
+    target = planner.target('sim_vi_snakeboard')
+    model = planner.model(target)
+    choice = planner.choose(P.PlanRequest(direction_goal='+x'), target, model, 1.0)
+    assert choice.cycle is not None and choice.label.startswith('direction goal +x: chose ')
+    # The cycle is the core's own simulation of the chosen gait (a second, uncached run).
+    np.testing.assert_allclose(choice.cycle.net, simulate(model, choice.gait, 1).net,
+                               rtol=1e-9, atol=1e-12)
+    assert planner.cycle(model, choice) is choice.cycle
+
+
+def test_the_planner_caches_are_bounded_and_forget_the_least_recently_used():
+    cache = P.BoundedCache(2)
+    calls = []
+
+    def value(key):
+        def compute():
+            calls.append(key)
+            return key * 10
+        return compute
+
+    assert cache.get(1, value(1)) == 10 and cache.get(2, value(2)) == 20
+    assert cache.get(1, value(1)) == 10  # a hit: 1 is now the most recently used
+    assert cache.get(3, value(3)) == 30  # full: 2, the least recently used, goes
+    assert len(cache) == 2 and 2 not in cache and 1 in cache and 3 in cache
+    assert calls == [1, 2, 3]
+    with pytest.raises(ZeroDivisionError):  # a failure is not cached
+        cache.get(4, lambda: 1 // 0)
+    assert 4 not in cache
+    planner = P.Planner()
+    for store in vars(planner.caches).values():
+        assert isinstance(store, P.BoundedCache) and 0 < store.size <= 1024
+    # Planners with other settings share the caches (a node's parameters may change).
+    other = planner.with_overrides(P.PlannerOverrides(max_cycles=3))
+    assert other.caches is planner.caches and other.overrides.max_cycles == 3
+    assert planner.with_overrides(P.PlannerOverrides()) is planner
 
 
 def test_expression_gaits_with_parameters_are_not_shared_between_parameter_sets():
     # sim_vi_snakeboard (default parameters) and vi_snakeboard (Ch. 8 set, R = 2L): an
     # expression in L is a different gait for each, even through the planner's caches.
-    from gait_planner import planning_select
-
-    def clear():
-        for cache in (planning_select._SCALED, planning_select._GRIDS,
-                      planning_select._SIMULATIONS):
-            cache.clear()
-
     exprs = ('0.3*sin(t) + 0.3', 'L*cos(t) - 0.5')
     request = P.PlanRequest(robot='vi_snakeboard', expressions=exprs, cycles=1,
                             amplitude_scale=0.5)
-    clear()
-    reference = P.plan_gait(request)  # cold caches
-    clear()
-    P.plan_gait(P.PlanRequest(robot='sim_vi_snakeboard', expressions=request.expressions,
-                              cycles=1, amplitude_scale=0.5))
-    warm = P.plan_gait(request)  # after the other parameter set filled the caches
+    reference = P.Planner().plan(request)  # cold caches
+    planner = P.Planner()
+    planner.plan(P.PlanRequest(robot='sim_vi_snakeboard', expressions=request.expressions,
+                               cycles=1, amplitude_scale=0.5))
+    warm = planner.plan(request)  # after the other parameter set filled the caches
     np.testing.assert_array_equal(warm.positions, reference.positions)
     np.testing.assert_array_equal(warm.path_poses, reference.path_poses)
 
@@ -282,7 +317,7 @@ def test_expression_gait_with_a_pole_is_refused_with_its_time():
 
 def test_a_gait_needing_a_period_beyond_the_longest_is_refused(monkeypatch):
     """The default period is never stretched past MAX_PERIOD (nor checked at such times)."""
-    monkeypatch.setattr(P, 'shortest_period',
+    monkeypatch.setattr(planning_trajectory, 'shortest_period',
                         lambda *_: (1234.5, 'joint1 velocity limit 20 rad/s'))
     for period in (0.0, 5.0):
         with pytest.raises(P.PlanError, match=r'needs a period of at least 1234 s for the '

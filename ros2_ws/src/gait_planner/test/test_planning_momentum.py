@@ -27,6 +27,9 @@ from scipy.interpolate import BPoly
 #: Seconds the joints hold between the two plans while the body glides on.
 HOLD = 0.7
 
+#: One planner for the module's tests: its caches serve them all, as a node's do.
+PLANNER = P.Planner()
+
 
 def _robot_model(robot: str):
     config = load_robot(robot)
@@ -106,7 +109,7 @@ def test_second_plan_predicts_the_full_dynamics_from_the_measured_momentum(
     offset = np.array([j.offset for j in config.joints])
     full = FullRun(model, config.system)
     q_start = np.zeros(len(names))
-    plan1 = P.plan_gait(P.PlanRequest(robot=robot, gait=first, cycles=2, period=2.0),
+    plan1 = PLANNER.plan(P.PlanRequest(robot=robot, gait=first, cycles=2, period=2.0),
                         current_joints=dict(zip(names, q_start, strict=True)))
     # The first plan ends with the joints at rest and the body gliding on, and says so.
     assert 'keeps gliding' in plan1.message and 'to rest;' not in plan1.message
@@ -128,8 +131,8 @@ def test_second_plan_predicts_the_full_dynamics_from_the_measured_momentum(
                               joint_velocities=dict.fromkeys(names, 0.0))
     joints_now = dict(zip(names, q_end, strict=True))
     request = P.PlanRequest(robot=robot, gait=second, cycles=3, period=2.0)
-    plan2 = P.plan_gait(request, current_joints=joints_now, motion=motion)
-    old = P.plan_gait(request, current_joints=joints_now)  # the zero-momentum prediction
+    plan2 = PLANNER.plan(request, current_joints=joints_now, motion=motion)
+    old = PLANNER.plan(request, current_joints=joints_now)  # the zero-momentum prediction
     g_end = full.run(_shape_path(plan2, q_end, gain, offset), plan2.duration,
                      (plan2.approach_duration, plan2.approach_duration + 3 * plan2.period))
     measured = _relative(group, g_start, g_end)
@@ -181,9 +184,9 @@ def test_a_body_moving_without_momentum_is_reported_as_a_model_violation() -> No
     names = config.joint_names
     joints = dict.fromkeys(names, 0.0)
     request = P.PlanRequest(robot='sim_floating_snake', gait='phi1', cycles=1)
-    still = P.plan_gait(request, current_joints=joints,
+    still = PLANNER.plan(request, current_joints=joints,
                         motion=P.MeasuredMotion(twist=(0.0,) * 6))
-    moving = P.plan_gait(request, current_joints=joints,
+    moving = PLANNER.plan(request, current_joints=joints,
                          motion=P.MeasuredMotion(twist=(0.2, 0.0, 0.0, 0.0, 0.0, 0.1)))
     assert 'model violated' not in still.message and 'momentum' not in still.message
     assert 'model violated: the body moves at [0.2, 0, 0.1]' in moving.message
@@ -191,7 +194,7 @@ def test_a_body_moving_without_momentum_is_reported_as_a_model_violation() -> No
     # Joint velocities explain the body velocity of a purely mechanical system (xi = -A r_dot).
     r_dot = np.array([0.4, -0.3])
     xi = -np.asarray(model.A(np.zeros(2)), float) @ r_dot
-    explained = P.plan_gait(request, current_joints=joints, motion=P.MeasuredMotion(
+    explained = PLANNER.plan(request, current_joints=joints, motion=P.MeasuredMotion(
         twist=_twist('SE(2)', xi), joint_velocities=dict(zip(names, r_dot, strict=True))))
     assert 'model violated' not in explained.message
     assert 'the joints were moving' in explained.message
@@ -200,12 +203,12 @@ def test_a_body_moving_without_momentum_is_reported_as_a_model_violation() -> No
 def test_without_odometry_the_plan_says_it_assumes_zero_momentum() -> None:
     request = P.PlanRequest(robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1)
     joints = {'joint1': 0.0, 'joint2': 0.0}
-    plan = P.plan_gait(request, current_joints=joints,
+    plan = PLANNER.plan(request, current_joints=joints,
                        motion=P.MeasuredMotion(missing='no /odom received'))
     assert 'no /odom received: the initial momentum is assumed zero' in plan.message
     assert plan.initial_momentum == (0.0,)
     # At rest (a zero twist) the measured momentum is zero and the prediction the same.
-    rest = P.plan_gait(request, current_joints=joints,
+    rest = PLANNER.plan(request, current_joints=joints,
                        motion=P.MeasuredMotion(twist=(0.0,) * 6))
     assert rest.initial_momentum == (0.0,)
     np.testing.assert_allclose(rest.net_displacement, plan.net_displacement, atol=1e-12)
@@ -214,7 +217,7 @@ def test_without_odometry_the_plan_says_it_assumes_zero_momentum() -> None:
 @pytest.mark.parametrize('bad', [(0.0,) * 5, (math.nan,) * 6])
 def test_a_malformed_twist_is_a_plan_error(bad: tuple[float, ...]) -> None:
     with pytest.raises(P.PlanError, match='six finite numbers'):
-        P.plan_gait(P.PlanRequest(robot='sim_vi_snakeboard', gait='KD_phi1'),
+        PLANNER.plan(P.PlanRequest(robot='sim_vi_snakeboard', gait='KD_phi1'),
                     current_joints={'joint1': 0.0, 'joint2': 0.0},
                     motion=P.MeasuredMotion(twist=bad))
 

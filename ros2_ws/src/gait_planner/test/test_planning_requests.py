@@ -15,10 +15,13 @@ import pytest
 
 SECRET = 'hunter2-top-secret-line'
 
+#: One planner for the module's tests: its caches serve them all, as a node's do.
+PLANNER = P.Planner()
+
 
 def _plan(overrides=None, **kw):
     kw.setdefault('cycles', 1)
-    return P.plan_gait(P.PlanRequest(**kw), overrides=overrides)
+    return PLANNER.with_overrides(overrides or P.PlannerOverrides()).plan(P.PlanRequest(**kw))
 
 
 def _error(call, *args, **kw):
@@ -43,7 +46,7 @@ def robot_dirs(tmp_path):
                                    '~/x.yaml', '.hidden', 'a\x00b'])
 def test_a_path_in_a_request_is_refused_and_not_read(robot):
     for message in (_error(_plan, robot=robot, gait='phi1'),
-                    _error(P.list_gaits, robot, '')):
+                    _error(PLANNER.list_gaits, robot, '')):
         assert 'is not a robot id' in message and 'allowed_robot_dirs' in message, message
         assert 'root:' not in message and 'must be a mapping' not in message
         assert 'known robots: ' in message and 'sim_trikke' in message
@@ -71,7 +74,7 @@ def test_the_nodes_own_robot_may_be_a_path(robot_dirs):
     overrides = P.PlannerOverrides(robot=own)
     for robot in ('', own, 'sim_trikke'):
         assert _plan(overrides, robot=robot, gait='phi1').robot == 'sim_trikke'
-    assert [g.name for g in P.list_gaits('', 'trikke', overrides=overrides).gaits] == \
+    assert [g.name for g in PLANNER.with_overrides(overrides).list_gaits('', 'trikke').gaits] == \
         ['phi1', 'phi2']
 
 
@@ -124,14 +127,17 @@ def test_more_than_one_of_gait_expressions_and_direction_is_refused_by_name():
 
 def test_a_goal_runs_on_the_running_robot_only():
     own = P.PlannerOverrides(robot='sim_vi_snakeboard')
-    run = P.for_running_robot
+
+    def run(request, overrides):
+        return PLANNER.with_overrides(overrides).for_running_robot(request)
+
     for kw in ({}, {'robot': 'sim_vi_snakeboard'}, {'system': 'vi_snakeboard'},
                {'robot': 'sim_vi_snakeboard', 'system': 'vi_snakeboard'}):
         request = run(P.PlanRequest(gait='KD_phi1', **kw), own)
         assert (request.robot, request.system, request.gait) == \
             ('sim_vi_snakeboard', '', 'KD_phi1')
         # Planned with the robot's joints and limits, not the bare system's.
-        assert P.plan_gait(request, overrides=own).joint_names == ('joint1', 'joint2')
+        assert PLANNER.with_overrides(own).plan(request).joint_names == ('joint1', 'joint2')
     message = _error(run, P.PlanRequest(robot='sim_snakeboard', gait='KD_phi1'), own)
     assert "runs robot 'sim_vi_snakeboard', not 'sim_snakeboard'" in message
     assert 'gaitctl up ROBOT' in message and 'gaitctl plan' in message
@@ -146,7 +152,8 @@ def test_a_goal_runs_on_the_running_robot_only():
 def test_a_goal_may_name_the_id_of_the_nodes_robot_file(robot_dirs):
     allowed, _ = robot_dirs
     own = P.PlannerOverrides(robot=str(allowed / 'sim_trikke.yaml'))
-    request = P.for_running_robot(P.PlanRequest(robot='sim_trikke', gait='phi1'), own)
+    request = PLANNER.with_overrides(own).for_running_robot(
+        P.PlanRequest(robot='sim_trikke', gait='phi1'))
     assert request.robot == own.robot
 
 

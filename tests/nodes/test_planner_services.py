@@ -66,8 +66,8 @@ def test_an_unexpected_error_is_answered_and_the_node_keeps_serving(rclpy_contex
             raise RuntimeError('disk on fire')
 
         with monkeypatch.context() as patch:
-            patch.setattr(planning, 'list_gaits', broken)
-            patch.setattr(planning, 'plan_gait', broken)
+            patch.setattr(planning.Planner, 'list_gaits', broken)
+            patch.setattr(planning.Planner, 'plan', broken)
             listing = node.list_gaits_callback(ListGaits.Request(), ListGaits.Response())
             plan = node.plan_gait_callback(
                 PlanGait.Request(request=GaitRequest(robot='sim_trikke', gait='phi1', cycles=1)),

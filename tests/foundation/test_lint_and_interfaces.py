@@ -80,11 +80,23 @@ def _documented_calls() -> list[tuple[str, str, str, str]]:
     return found
 
 
+def _fill(message: object, data: dict) -> None:
+    """Set a message's fields from a YAML mapping as ``ros2 service call`` does (nested)."""
+    fields = message.get_fields_and_field_types()
+    for key, value in data.items():
+        if key not in fields:
+            raise AttributeError(f'{type(message).__name__} has no field {key!r} '
+                                 f'(its fields: {", ".join(fields)})')
+        if isinstance(value, dict):
+            _fill(getattr(message, key), value)
+        else:
+            setattr(message, key, value)  # the message's setter checks the type
+
+
 def test_documented_ros2_calls_fill_their_interfaces() -> None:
     """Each YAML of a documented ``ros2 service call`` / ``action send_goal`` fills its type."""
     import importlib
 
-    from rosidl_runtime_py.set_message import set_message_fields
     import yaml
 
     calls = _documented_calls()
@@ -96,8 +108,8 @@ def test_documented_ros2_calls_fill_their_interfaces() -> None:
         interface = getattr(importlib.import_module(f'{package}.{sub}'), cls)
         message = interface.Request() if kind == 'service call' else interface.Goal()
         try:  # a flat {robot: ..., gait: ...} for PlanGait or ExecuteGait fails here
-            set_message_fields(message, yaml.safe_load(text))
-        except (AttributeError, TypeError, ValueError) as exc:
+            _fill(message, yaml.safe_load(text))
+        except (AttributeError, TypeError, ValueError, AssertionError) as exc:
             raise AssertionError(f'{name}: {kind} {type_name} "{text}": {exc}') from exc
 
 

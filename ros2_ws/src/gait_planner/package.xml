@@ -3,7 +3,7 @@
 <package format="3">
   <name>gait_planner</name>
   <version>0.1.0</version>
-  <description>Gait planning (library gait, period, direction goal, approach, limits, prediction; no ROS in planning*.py) and the planner node that serves gaits as joint trajectories and runs the ExecuteGait action.</description>
+  <description>Gait planning (library gait, period, direction goal, approach, limits, prediction; no ROS in planner.py and planning*.py) and the planner node that serves gaits as joint trajectories and runs the ExecuteGait action.</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 

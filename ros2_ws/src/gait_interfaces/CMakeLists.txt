@@ -7,15 +7,18 @@ find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(nav_msgs REQUIRED)
 find_package(trajectory_msgs REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/GaitInfo.msg"
   "msg/GaitPrediction.msg"
   "msg/ExecutorState.msg"
+  "msg/JointTolerance.msg"
   "srv/PlanGait.srv"
   "srv/ListGaits.srv"
   "action/ExecuteGait.action"
-  DEPENDENCIES std_msgs geometry_msgs nav_msgs trajectory_msgs
+  "action/FollowTrajectory.action"
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs nav_msgs trajectory_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -3,13 +3,14 @@
 <package format="3">
   <name>gait_interfaces</name>
   <version>0.1.0</version>
-  <description>Messages, services and actions of the gait planning suite: PlanGait, ListGaits, ExecuteGait, GaitInfo, GaitPrediction, ExecutorState.</description>
+  <description>Messages, services and actions of the gait planning suite: PlanGait, ListGaits, ExecuteGait, FollowTrajectory, GaitInfo, GaitPrediction, ExecutorState, JointTolerance.</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
+  <depend>builtin_interfaces</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>

@@ -304,6 +304,11 @@ class TrajectorySampler:
         """Return True while paused."""
         return self._paused_at is not None
 
+    @property
+    def target(self) -> np.ndarray | None:
+        """Return the positions (every joint) the running trajectory ends at, or None."""
+        return None if self._active is None else self._active.p[-1].copy()
+
     def reset(self, positions: Sequence[float]) -> None:
         """Set the commanded state to ``positions`` at rest (no trajectory)."""
         self._p = np.asarray(positions, dtype=float).copy()

@@ -1,15 +1,16 @@
 """
 The planner's ExecuteGait action server (``~/execute_gait``), used by the planner node.
 
-A goal is planned like a PlanGait request, published on ``~/joint_trajectory`` with a start
-stamp slightly in the future and a trajectory id (``header.frame_id``), then followed through
-the executor's ``~/state`` until it completes. Feedback (about 5 Hz and at every cycle
-boundary) carries the cycle, the progress and the predicted and measured fiber pose (measured
-from ``/odom`` relative to the pose at the start, when odometry arrives). Cancel calls the
-executor's ``~/stop``: the robot holds where it is. One goal runs at a time and the newest
-wins, as with joint_trajectory_controller: a new goal preempts the running one, which stops
-the executor (the robot holds, as on cancel) and ends aborted, "preempted"; the new goal is
-then planned from the held joints. Every plan starts from the measured motion
+A goal is planned like a PlanGait request, sent with a start stamp slightly in the future as a
+goal of the executor's action ``~/follow_trajectory`` (gait_interfaces/FollowTrajectory; the
+trajectory is also published on ``~/joint_trajectory`` as the record of the plan, which the
+executor does not read), then followed through that goal's feedback and result. Feedback
+(about 5 Hz and at every cycle boundary) carries the cycle, the progress and the predicted and
+measured fiber pose (measured from ``/odom`` relative to the pose at the start, when odometry
+arrives). Cancel cancels the follow goal: the robot holds where it is. One goal runs at a
+time and the newest wins, as with joint_trajectory_controller: a new goal preempts the running
+one, which cancels its follow goal (the robot holds, as on cancel) and ends aborted,
+"preempted"; the new goal is then planned from the held joints and sent as a new follow goal. Every plan starts from the measured motion
 (:class:`LatestMotion`: the latest /odom twist and /joint_states velocities), so a body still
 gliding from the previous gait is predicted with its momentum.
 
@@ -24,13 +25,14 @@ them, so the last one it sends wins; among several clients, the goal with the la
 stamp (``stamp`` of the goal response) wins. A goal superseded before it moved the robot ends
 "preempted by a newer goal before it started".
 
-A goal follows the executor's own progress: feedback carries the executor's ``progress``, and
-a pause extends the goal's deadline by the time spent paused. A goal that ends while the
-executor still runs or pauses its trajectory (an abort, an internal error) first stops the
-executor, so that a later resume cannot move the robot with no goal following it. A goal whose
-executor stops publishing ``~/state``, or whose ``/joint_states`` go silent, for
-``liveness_timeout`` seconds aborts, naming the node that is gone (the executor is told to
-hold). Until a goal follows the executor (while it waits, plans or stops), the server sends a
+A goal follows the executor's own progress: feedback carries the follow goal's ``progress``,
+and a pause (the follow feedback's ``paused``) extends the goal's deadline by the time spent
+paused. A goal that ends while its follow goal still runs (an abort, an internal error) first
+cancels it, so that a later resume cannot move the robot with no goal following it. An action
+client's result never comes from a server that died, so liveness is watched apart: a goal
+whose executor stops publishing ``~/state`` or the follow feedback (a restarted executor knows
+nothing of the goal), or whose ``/joint_states`` go silent, for ``liveness_timeout`` seconds
+aborts, naming the node that is gone (the executor is told to hold). Until a goal follows the executor (while it waits, plans or stops), the server sends a
 heartbeat feedback every ``HEARTBEAT_PERIOD`` s (the last feedback again, or an empty one with
 no fiber coordinates before the first), so that a client can tell a dead planner by feedback
 silence.
@@ -45,7 +47,8 @@ import threading
 import time
 from typing import Any
 
-from gait_interfaces.action import ExecuteGait
+from action_msgs.msg import GoalStatus
+from gait_interfaces.action import ExecuteGait, FollowTrajectory
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_mechanics.lie import group_by_name
@@ -54,7 +57,7 @@ from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg, twi
 from gait_common.ros import SERVICE_QOS, survive
 from nav_msgs.msg import Odometry
 import numpy as np
-from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from sensor_msgs.msg import JointState
@@ -66,8 +69,14 @@ __all__ = ['ExecuteGaitServer', 'LatestMotion', 'OdomHistory']
 START_LEAD = 0.2
 #: Seconds to wait for a first /joint_states message before refusing a goal.
 JOINT_STATE_TIMEOUT = 10.0
-#: Seconds to wait for the executor to take the trajectory.
+#: Seconds to wait for the executor to accept the follow goal.
 ACCEPT_TIMEOUT = 5.0
+#: Seconds after which an unanswered follow goal request is sent again (rclpy's ActionClient
+#: can drop a response that races its own bookkeeping, ros2/rclpy#1123; a goal accepted
+#: meanwhile is replaced in the executor by the resent one, the newest).
+RESEND_AFTER = 1.0
+#: Seconds to wait for the executor's answer to a cancel (then ~/stop holds the robot).
+CANCEL_TIMEOUT = 3.0
 #: Seconds a new goal waits for the goal it preempts to stop the executor and end.
 PREEMPT_TIMEOUT = 10.0
 #: An /odom twist received longer ago than this (s) is not taken as the current motion.
@@ -199,6 +208,28 @@ class OdomHistory:
             return (1 - w) * self._g[k - 1] + w * self._g[k]
 
 
+class _Follow:
+    """A FollowTrajectory goal of the executor: its handle, result and latest feedback."""
+
+    def __init__(self) -> None:
+        self.handle: Any = None
+        self.result: Any = None  # the future of the result
+        self.feedback: FollowTrajectory.Feedback | None = None
+        self.heard = time.monotonic()  # when the executor last said something of the goal
+
+    def on_feedback(self, msg: Any) -> None:
+        """Take a feedback message (the client's callback)."""
+        self.feedback = msg.feedback
+        self.heard = time.monotonic()
+
+    def outcome(self) -> tuple[int, Any] | None:
+        """Return (status, FollowTrajectory.Result) once the goal ended, else None."""
+        if self.result is None or not self.result.done() or self.result.result() is None:
+            return None
+        answer = self.result.result()
+        return int(answer.status), answer.result
+
+
 class ExecuteGaitServer:
     """ExecuteGait for a :class:`gait_planner.planner_node.PlannerNode`."""
 
@@ -213,7 +244,8 @@ class ExecuteGaitServer:
         self.node = node
         self._goal_request = goal_request
         node.declare_parameter('executor', '/gait_executor', ParameterDescriptor(
-            description='Name of the executor node (its ~/state and ~/stop).', read_only=True))
+            description='Name of the executor node (its ~/follow_trajectory, ~/state and '
+                        '~/stop).', read_only=True))
         node.declare_parameter('liveness_timeout', LIVENESS_TIMEOUT, ParameterDescriptor(
             description='Seconds without the executor ~/state or /joint_states after which a '
                         'goal aborts, naming the node that is gone.', read_only=True,
@@ -229,7 +261,7 @@ class ExecuteGaitServer:
         self._refused: dict[bytes, str] = {}  # accepted goals for another robot: the reason
         self._active: dict[bytes, list[Any]] = {}  # [handle, last feedback time, feedback]
         self._active_lock = threading.Lock()
-        self._published = ''  # trajectory id of the goal that runs (for an internal error)
+        self._follow: _Follow | None = None  # the follow goal of the running goal
         self._state: ExecutorState | None = None
         self._state_time = -math.inf  # time.monotonic() of the latest ~/state
         self._state_lock = threading.Lock()
@@ -247,6 +279,10 @@ class ExecuteGaitServer:
                                  50, callback_group=callback_group)
         self.stop_client = node.create_client(Trigger, f'{executor}/stop',
                                               callback_group=callback_group)
+        self.follow_client = ActionClient(
+            node, FollowTrajectory, f'{executor}/follow_trajectory',
+            goal_service_qos_profile=SERVICE_QOS, result_service_qos_profile=SERVICE_QOS,
+            cancel_service_qos_profile=SERVICE_QOS, callback_group=callback_group)
         # Its own mutually exclusive group: rclpy handles goal requests of a reentrant group
         # concurrently, so they would race for "newest"; here they are accepted one at a time,
         # in arrival order (the goals themselves still execute concurrently, as tasks).
@@ -284,13 +320,17 @@ class ExecuteGaitServer:
                         for i in self.node.get_publishers_info_by_topic('/joint_states')})
         return ', '.join(names) or '(no publisher)'
 
-    def _lost_node(self, bridge: str) -> str:
+    def _lost_node(self, bridge: str, follow: _Follow | None = None) -> str:
         """Return why a node a goal needs is gone (its output went silent), or ''."""
         with self._state_lock:
             silent = time.monotonic() - self._state_time
         if math.isfinite(silent) and silent > self.liveness_timeout:
             return (f'the executor {self.executor_name} is gone or stalled: no '
                     f'{self.executor_name}/state for {silent:.1f} s')
+        silent = time.monotonic() - follow.heard if follow is not None else 0.0
+        if silent > self.liveness_timeout and follow is not None and follow.outcome() is None:
+            return (f'the executor {self.executor_name} is gone or stalled (or restarted): no '
+                    f'feedback of its follow_trajectory goal for {silent:.1f} s')
         silent = self._now() - self.node.joint_state_stamp()
         if silent > self.liveness_timeout:
             return (f'the bridge {bridge} is gone or stalled: no /joint_states for '
@@ -350,13 +390,58 @@ class ExecuteGaitServer:
             if handle.is_active:
                 self._publish_feedback(handle, feedback)
 
-    def _hold(self, trajectory_id: str) -> str:
-        """Stop the executor if it still runs or pauses ``trajectory_id``; say so ('' if not)."""
-        state = self.state()
-        if not trajectory_id or state is None or state.trajectory_id != trajectory_id or \
-                state.mode not in (ExecutorState.MODE_RUNNING, ExecutorState.MODE_PAUSED):
+    def _hold(self, follow: _Follow | None) -> str:
+        """Cancel ``follow`` if it still runs (the robot holds); say so ('' if not)."""
+        if follow is None or follow.handle is None or follow.outcome() is not None:
             return ''
-        return f'; the executor holds: {self._stop_executor()}'
+        return f'; the executor holds: {self._cancel_follow(follow)}'
+
+    def _cancel_follow(self, follow: _Follow | None) -> str:
+        """
+        Cancel the follow goal and return what the executor holds ('holding {...}').
+
+        An executor that does not confirm the cancel within CANCEL_TIMEOUT (or a goal that
+        ended already) is told to hold by ``~/stop``.
+        """
+        if follow is not None and follow.handle is not None and follow.outcome() is None:
+            follow.handle.cancel_goal_async()
+            deadline = time.monotonic() + CANCEL_TIMEOUT
+            while follow.outcome() is None and time.monotonic() < deadline:
+                time.sleep(0.01)
+            outcome = follow.outcome()
+            if outcome is not None and outcome[1].error_code == FollowTrajectory.Result.CANCELED:
+                return outcome[1].error_string.removeprefix('canceled; ')
+        return self._stop_executor()
+
+    def _send_follow(self, handle: Any, serial: int, traj: Any) -> tuple[_Follow, str]:
+        """Send ``traj`` as a follow goal; return it and '' once accepted, else the reason."""
+        follow = _Follow()
+        name = f'{self.executor_name}/follow_trajectory'
+        if not self.follow_client.wait_for_server(timeout_sec=ACCEPT_TIMEOUT):
+            return follow, (f'the executor {self.executor_name} is not available: no action '
+                            f'server {name} within {ACCEPT_TIMEOUT:g} s (is it running?)')
+        goal = FollowTrajectory.Goal(trajectory=traj)
+        deadline = time.monotonic() + ACCEPT_TIMEOUT
+        while True:
+            future = self.follow_client.send_goal_async(goal,
+                                                        feedback_callback=follow.on_feedback)
+            resend = time.monotonic() + RESEND_AFTER
+            while not future.done() and time.monotonic() < min(resend, deadline):
+                time.sleep(0.005)
+            if future.done():
+                break
+            if time.monotonic() >= deadline:
+                return follow, (f'the executor {self.executor_name} did not answer the goal '
+                                f'within {ACCEPT_TIMEOUT:g} s')
+            if handle.is_cancel_requested or serial != self._newest:
+                return follow, ''  # the caller sees why; nothing was accepted
+        goal_handle = future.result()
+        if goal_handle is None or not goal_handle.accepted:
+            return follow, f'the executor {self.executor_name} refused the goal'
+        follow.handle = goal_handle
+        follow.result = goal_handle.get_result_async()
+        follow.heard = time.monotonic()
+        return follow, ''
 
     def _hold_after_loss(self) -> str:
         """Stop the executor after a lost node (it may be the one gone); say what happened."""
@@ -418,20 +503,21 @@ class ExecuteGaitServer:
                 return self._fail(handle, f'the running goal did not yield within '
                                   f'{PREEMPT_TIMEOUT:g} s')
         try:
-            self._published = ''
+            self._follow = None
             if serial != self._newest:
                 return self._preempted(handle, None, 'before it started')
             return self._execute(handle, serial)
         except Exception as exc:  # the node must keep serving: report it
-            return self._fail(handle, f'internal error: {exc!r}{self._hold(self._published)}')
+            return self._fail(handle, f'internal error: {exc!r}{self._hold(self._follow)}')
         finally:
             self._busy.release()
 
-    def _preempted(self, handle: Any, plan: Any, where: str) -> ExecuteGait.Result:
-        """Abort a goal a newer one replaces; a started one first stops the executor."""
+    def _preempted(self, handle: Any, plan: Any, where: str,
+                   follow: _Follow | None = None) -> ExecuteGait.Result:
+        """Abort a goal a newer one replaces; a started one first cancels its follow goal."""
         message = f'preempted by a newer goal {where}'
         if plan is not None:
-            message += f'; the executor holds: {self._stop_executor()}'
+            message += f'; the executor holds: {self._cancel_follow(follow)}'
         return self._fail(handle, message, plan)
 
     def _execute(self, handle: Any, serial: int) -> ExecuteGait.Result:
@@ -464,36 +550,19 @@ class ExecuteGaitServer:
         group = group_by_name(plan.group)
         self.odom.group = group
         self._count += 1
-        trajectory_id = f'gait_planner-{self._count}-{plan.gait}'
         traj = trajectory_msg(plan)
         start = self._now() + START_LEAD
         ns = round(start * 1e9)
         traj.header.stamp.sec, traj.header.stamp.nanosec = ns // 10 ** 9, ns % 10 ** 9
-        traj.header.frame_id = trajectory_id
-        before = self.state()
-        rejected_before = before.rejected if before is not None else 0
         self.node.publish_plan(plan, traj)
-        self._published = trajectory_id
-        self.node.get_logger().info(f'execute_gait {trajectory_id}: {plan.message}')
-        # The executor takes it (or says why not).
-        deadline = time.monotonic() + ACCEPT_TIMEOUT
-        while True:
-            state = self.state()
-            if state is not None and state.trajectory_id == trajectory_id:
-                break
-            if state is not None and state.rejected > rejected_before:
-                return self._fail(handle, f'the executor {state.message}', plan)
-            if time.monotonic() > deadline:
-                return self._fail(handle, 'the executor did not take the trajectory within '
-                                  f'{ACCEPT_TIMEOUT:g} s (is the executor running?)', plan)
-            if handle.is_cancel_requested or serial != self._newest:
-                break
-            lost = self._lost_node(bridge)
-            if lost:
-                return self._fail(handle, lost + self._hold_after_loss(), plan)
-            time.sleep(0.02)
+        self.node.get_logger().info(f'execute_gait {self._count} ({plan.gait}): {plan.message}')
+        # The executor takes the trajectory as a follow goal (or says why not).
+        follow, refused = self._send_follow(handle, serial, traj)
+        self._follow = follow
+        if refused:
+            return self._fail(handle, refused + self._hold_after_loss(), plan)
         # The executor's own progress drives the goal: the trajectory ends ``plan.duration``
-        # after ``start`` plus the time the executor spent paused (seen in its ~/state).
+        # after ``start`` plus the time the executor spent paused (seen in its feedback).
         end = start + plan.duration
         paused_total, paused_since = 0.0, None
         coords = list(plan.fiber_coordinates)
@@ -502,7 +571,7 @@ class ExecuteGaitServer:
         while True:
             now = self._now()
             if handle.is_cancel_requested:
-                held = self._stop_executor()
+                held = self._cancel_follow(follow)
                 handle.canceled()
                 return ExecuteGait.Result(
                     success=False, message=f'canceled at t = {max(0.0, now - start):.3f} s; '
@@ -510,45 +579,43 @@ class ExecuteGaitServer:
                     predicted_net_displacement=list(plan.net_displacement),
                     measured_net_displacement=self._measured(group, start, now) or [])
             if serial != self._newest:
-                return self._preempted(handle, plan, f'at t = {max(0.0, now - start):.3f} s')
+                return self._preempted(handle, plan, f'at t = {max(0.0, now - start):.3f} s',
+                                       follow)
             if lost := self.link_watch.problem():
                 return self._fail(handle, f'{lost}; the executor holds: '
-                                  f'{self._stop_executor()}', plan)
-            lost = self._lost_node(bridge)
+                                  f'{self._cancel_follow(follow)}', plan)
+            outcome = follow.outcome()
+            if outcome is not None and outcome[0] == GoalStatus.STATUS_SUCCEEDED:
+                break
+            if outcome is not None:
+                return self._fail(handle, f'the executor ended the trajectory: '
+                                  f'{outcome[1].error_string}', plan)
+            lost = self._lost_node(bridge, follow)
             if lost:
                 return self._fail(handle, lost + self._hold_after_loss(), plan)
-            state = self.state()
-            ours = state is not None and state.trajectory_id == trajectory_id
+            fb = follow.feedback
             stamp = now
-            if ours:
-                stamp = _seconds(state.header.stamp)
-                if state.mode == ExecutorState.MODE_PAUSED and paused_since is None:
+            if fb is not None:
+                stamp = _seconds(fb.header.stamp)
+                if fb.paused and paused_since is None:
                     paused_since = stamp
-                elif state.mode != ExecutorState.MODE_PAUSED and paused_since is not None:
+                elif not fb.paused and paused_since is not None:
                     paused_total += max(0.0, stamp - paused_since)
                     paused_since = None
             end = start + plan.duration + paused_total
-            progress = min(1.0, max(0.0, state.progress)) if ours else 0.0
+            progress = min(1.0, max(0.0, fb.progress)) if fb is not None else 0.0
             elapsed = progress * plan.duration
             cycle = min(plan.cycles, max(1, math.floor(
                 (elapsed - plan.approach_duration) / plan.period) + 1))
             if now >= next_feedback or cycle != last_cycle:
                 self._feedback(handle, plan, group, start, stamp, elapsed, cycle, progress,
-                               moving=ours and state.mode == ExecutorState.MODE_RUNNING)
+                               moving=fb is not None and not fb.paused and now >= start)
                 next_feedback = now + 0.2
                 last_cycle = cycle
-            done = ours and state.mode in (ExecutorState.MODE_IDLE,) and state.progress >= 1.0
-            if state is not None and state.trajectory_id != trajectory_id:
-                return self._fail(handle, f'the trajectory was replaced by '
-                                  f'{state.trajectory_id!r}', plan)
-            if ours and state.mode == ExecutorState.MODE_HOLDING:
-                return self._fail(handle, 'the executor was stopped', plan)
-            if done and now >= end:
-                break
             # A paused goal stays alive: its deadline moves on while the executor is paused.
             if paused_since is None and now > end + 10.0 + plan.duration:
                 return self._fail(handle, 'the executor did not finish the trajectory'
-                                  f'{self._hold(trajectory_id)}', plan)
+                                  f'{self._hold(follow)}', plan)
             time.sleep(0.02)
         # Wait (briefly) for odometry covering the end of the trajectory.
         wait_until = time.monotonic() + 1.0

@@ -160,10 +160,10 @@ class ExecutorNode(Node):
         self.command_pub = self.create_publisher(
             JointState, str(self.get_parameter('command_topic').value), 100)
         self.state_pub = self.create_publisher(ExecutorState, '~/state', 10)
-        self.create_subscription(JointTrajectory,
-                                 str(self.get_parameter('trajectory_topic').value),
-                                 survive(self, 'trajectory', self.trajectory_callback),
-                                 TRAJECTORY_QOS, callback_group=group)
+        self.trajectory_sub = self.create_subscription(
+            JointTrajectory, str(self.get_parameter('trajectory_topic').value),
+            survive(self, 'trajectory', self.trajectory_callback), TRAJECTORY_QOS,
+            callback_group=group)
         self.create_subscription(JointState, str(self.get_parameter('joint_state_topic').value),
                                  survive(self, 'joint states', self.joint_state_callback), 10,
                                  callback_group=group)
@@ -351,7 +351,7 @@ class ExecutorNode(Node):
 
         A rejected trajectory is logged with its reason; the running one goes on.
         """
-        topic = self.get_parameter('trajectory_topic').value
+        topic = self.trajectory_sub.topic_name  # resolved (and remapped)
         with self._lock:
             self._received += 1
             trajectory_id = f'topic-{self._received}'

@@ -229,18 +229,19 @@ def test_vi_snakeboard_executes_tracks_matches_prediction_coasts_preempts_and_ca
         assert np.linalg.norm(after) > 1e-3
         # A new goal preempts the running one (the newest wins, as with
         # joint_trajectory_controller): here ``gaitctl execute`` preempts the probe's goal.
+        seen = _ids(probe)
         first = probe.send(wait_until, robot='sim_vi_snakeboard', gait='KD_phi2', cycles=3,
                            period=2.0)
-        wait_until(lambda: probe.states and probe.states[-1].mode == ExecutorState.MODE_RUNNING
-                   and probe.states[-1].trajectory_id.endswith('-KD_phi2'), 20,
-                   what='the first goal running')
+        first_id = _wait_running(probe, wait_until, seen, 'the first goal running')
         client = spawn([shutil.which('gaitctl'), 'execute', 'sim_vi_snakeboard', 'KD_phi1',
                         '--cycles', '3', '--period', '2.0'])
         preempted = probe.result(first, wait_until, 20)
         assert not preempted.success and 'preempted by a newer goal' in preempted.message
-        wait_until(lambda: probe.states[-1].mode == ExecutorState.MODE_RUNNING
-                   and probe.states[-1].trajectory_id.endswith('-KD_phi1'), 20,
-                   what='the preempting goal running')
+        # The first goal's follow goal was canceled (the robot held) before the new one ran.
+        assert 'the executor holds: holding' in preempted.message, preempted.message
+        second_id = _wait_running(probe, wait_until, seen | {first_id},
+                                  'the preempting goal running')
+        assert second_id != first_id
         # Cancel it the way a user does, Ctrl-C in ``gaitctl execute``: the goal is canceled
         # and the executor holds the commanded position.
         time.sleep(1.0)
@@ -457,20 +458,29 @@ def _gaitctl(spawn, *args):
     return spawn([exe, *args])
 
 
-def _wait_running(probe, wait_until, gait, what):
+def _ids(probe):
+    """Return the trajectory ids (follow goal ids) the executor has run so far."""
+    return {s.trajectory_id for s in list(probe.states)}
+
+
+def _wait_running(probe, wait_until, seen, what):
+    """Wait until the executor runs a trajectory whose id is not in ``seen``; return it."""
     from gait_interfaces.msg import ExecutorState
 
     wait_until(lambda: probe.states and probe.states[-1].mode == ExecutorState.MODE_RUNNING
-               and probe.states[-1].trajectory_id.endswith(f'-{gait}'), 40, what=what)
+               and probe.states[-1].trajectory_id not in seen, 40, what=what)
+    return probe.states[-1].trajectory_id
 
 
 def test_execute_ends_naming_the_node_when_the_executor_the_bridge_or_the_planner_dies(
         ros_process, spawn, rclpy_context, wait_until):
     """
     ``kill -9`` of a node during ``gaitctl execute --cycles 3``: the client ends, exit 1, and
-    says which node is gone (the planner aborts the goal when the executor's ~/state or the
-    bridge's /joint_states go silent; the client itself tells a dead planner by the silence of
-    its feedback). One set of nodes, the dead one restarted between the cases.
+    says which node is gone (the planner aborts the goal when the executor's feedback or
+    ~/state or the bridge's /joint_states go silent; the client itself tells a dead planner by
+    the silence of its feedback). One set of nodes, the dead one restarted between the cases;
+    the executor at once, mid-gait: the restarted executor must not resume the old trajectory
+    (it stays idle and holds; the old one, latched on a topic, used to come back).
     """
     from gait_interfaces.msg import ExecutorState
 
@@ -483,29 +493,44 @@ def test_execute_ends_naming_the_node_when_the_executor_the_bridge_or_the_planne
         assert probe.client.wait_for_server(timeout_sec=30.0), 'no execute_gait server'
         wait_until(lambda: probe.joints, 30, what='/joint_states from the mock bridge')
 
-        def run_and_kill(gait, node):
+        def run_and_kill(gait, node, after_kill=None):
+            seen = _ids(probe)
             client = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', gait, '--cycles', '3',
                               '--period', '2.0')
-            _wait_running(probe, wait_until, gait, f'{gait} running')
+            _wait_running(probe, wait_until, seen, f'{gait} running')
             node.signal(signal.SIGKILL)
+            if after_kill is not None:
+                after_kill()
             wait_until(lambda: not client.alive(), 30, what='gaitctl execute to end')
             assert client.popen.returncode == 1, client.output()
             return client.output()
 
-        # The executor dies: the planner aborts the goal, naming it.
-        out = run_and_kill('KD_phi1', executor)
+        # The executor dies and is restarted at once, mid-gait: the planner aborts the goal,
+        # naming it (the new executor knows nothing of the goal: its feedback stays silent).
+        restarted = []
+
+        def restart():
+            time.sleep(0.3)
+            restarted.append(len(probe.states))
+            ros_process('gait_executor', 'executor_node', *robot)
+
+        out = run_and_kill('KD_phi1', executor, restart)
         assert 'the executor /gait_executor is gone' in out, out
-        # (A new executor would take the latched trajectory while it is not over yet.)
         traj = probe.trajectories[-1]
         _, t, _ = _trajectory_table(traj)
         end = _sec(traj.header.stamp) + t[-1]
-        wait_until(lambda: time.time() > end + 0.5, 20, what='the trajectory to be over')
-        ros_process('gait_executor', 'executor_node', *robot)
-        # The new executor takes the latched, finished trajectory and rejects it as old; the
-        # next goal must not read that rejection as its own.
-        n = len(probe.states)
-        wait_until(lambda: len(probe.states) > n and probe.states[-1].rejected >= 1, 30,
-                   what="the new executor's rejection of the latched old trajectory")
+        assert time.time() < end, 'the goal ended after its trajectory: not a mid-gait restart'
+        # The restarted executor never runs the old trajectory: idle (then holding, told so
+        # by the aborting goal) past the old trajectory's end, its commands constant.
+        n_commands = len(probe.commands)
+        wait_until(lambda: time.time() > end + 1.0, 30, what="the old trajectory's end")
+        after = probe.states[restarted[0]:]
+        assert after and all(s.mode in (ExecutorState.MODE_IDLE, ExecutorState.MODE_HOLDING)
+                             and not s.trajectory_id and s.rejected == 0 for s in after), \
+            [(s.mode, s.trajectory_id, s.message) for s in after]
+        held = probe.commands[n_commands:]
+        assert len(held) > 50
+        assert all(list(c.position) == list(held[0].position) for c in held)
         # The bridge dies: the goal aborts, naming it, and the executor holds.
         out = run_and_kill('KD_phi2', bridge)
         assert 'the bridge /mock_bridge is gone' in out, out
@@ -632,7 +657,7 @@ def test_execute_timeout_bounds_the_whole_execution(spawn, ros_domain_id, rclpy_
         # 3 cycles of 4 s: far longer than the 6 s allowed.
         client = _gaitctl(spawn, 'execute', 'sim_vi_snakeboard', 'KD_phi1', '--cycles', '3',
                           '--period', '4.0', '--timeout', '6')
-        _wait_running(probe, wait_until, 'KD_phi1', 'the goal running')
+        _wait_running(probe, wait_until, set(), 'the goal running')
         wait_until(lambda: not client.alive(), 30, what='gaitctl execute to give up')
         assert client.popen.returncode == 1, client.output()
         assert 'no result within --timeout 6 s' in client.output(), client.output()

@@ -20,7 +20,7 @@ JOINT_STATES = '/exec_action_test/joint_states'
 def _duration(t):
     from builtin_interfaces.msg import Duration
 
-    return Duration(sec=int(t), nanosec=int(round((t % 1) * 1e9)))
+    return Duration(sec=int(t), nanosec=round((t % 1) * 1e9))
 
 
 def _traj(names, knots, stamp=None, frame_id=''):

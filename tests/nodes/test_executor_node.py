@@ -30,7 +30,7 @@ def test_executor_streams_rejects_and_holds(ros_process, rclpy_context, wait_unt
                        '-p', 'joints:=[a, b]', '-p', 'position_min:=[-2.0, -2.0]',
                        '-p', 'position_max:=[2.0, 2.0]', '-p', 'max_velocity:=[5.0, 5.0]',
                        '-p', 'max_acceleration:=[100.0, 100.0]',
-                       '-r', '/gait_planner/joint_trajectory:=/my_trajectory')
+                       '-r', '/gait_executor/joint_trajectory:=/my_trajectory')
     node = rclpy.create_node('probe', context=rclpy_context)
     commands, states = [], []
     node.create_subscription(JointState, '/joint_commands',

@@ -73,8 +73,8 @@ def test_the_executor_and_the_mock_bridge_survive_malformed_messages(
     node.create_subscription(ExecutorState, '/gait_executor/state', executor_states.append, 10)
     commands = node.create_publisher(JointState, '/joint_commands', 10)
     latched = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)  # as the planner's
-    trajectories = node.create_publisher(JointTrajectory, '/gait_planner/joint_trajectory',
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)  # any durability goes
+    trajectories = node.create_publisher(JointTrajectory, '/gait_executor/joint_trajectory',
                                          latched)
     spin = SingleThreadedExecutor(context=rclpy_context)
     spin.add_node(node)

@@ -300,3 +300,22 @@ def test_a_restarted_executor_does_not_take_a_trajectory_published_before_it(rcl
         spinner.shutdown()
         node.destroy_node()
         rig.close()
+
+
+def test_follow_trajectory_carries_control_msgs_fields_and_codes():
+    """The codes and fields of control_msgs/FollowJointTrajectory (its published values)."""
+    from gait_interfaces.action import FollowTrajectory
+
+    r = FollowTrajectory.Result
+    assert (r.SUCCESSFUL, r.INVALID_GOAL, r.INVALID_JOINTS, r.OLD_HEADER_TIMESTAMP,
+            r.PATH_TOLERANCE_VIOLATED, r.GOAL_TOLERANCE_VIOLATED) == (0, -1, -2, -3, -4, -5)
+    assert len({r.PREEMPTED, r.CANCELED, 0, -1, -2, -3, -4, -5}) == 8
+    goal = FollowTrajectory.Goal.get_fields_and_field_types()
+    assert goal == {'trajectory': 'trajectory_msgs/JointTrajectory',
+                    'path_tolerance': 'sequence<gait_interfaces/JointTolerance>',
+                    'goal_tolerance': 'sequence<gait_interfaces/JointTolerance>',
+                    'goal_time_tolerance': 'builtin_interfaces/Duration'}
+    feedback = FollowTrajectory.Feedback.get_fields_and_field_types()
+    assert {'header', 'joint_names', 'desired', 'actual', 'error', 'progress'} <= set(feedback)
+    assert feedback['actual'] == 'trajectory_msgs/JointTrajectoryPoint'
+    assert set(r.get_fields_and_field_types()) == {'error_code', 'error_string'}

@@ -4,7 +4,8 @@ The planner node ``gait_planner``: a thin ROS adapter around :mod:`gait_planner.
 Services ``~/list_gaits`` (gait_interfaces/ListGaits) and ``~/plan_gait``
 (gait_interfaces/PlanGait); action ``~/execute_gait`` (gait_interfaces/ExecuteGait, see
 :mod:`gait_planner.planner_node_action`); publishes ``~/joint_trajectory``
-(trajectory_msgs/JointTrajectory, reliable + transient local) and ``~/predicted_path``
+(trajectory_msgs/JointTrajectory, reliable + transient local: the record of an executed plan,
+which the executor takes as a goal of its ``~/follow_trajectory``) and ``~/predicted_path``
 (nav_msgs/Path); subscribes ``/joint_states`` (the approach starts from the measured joints).
 No physics lives here: every answer comes from the pure planning module, and every failure
 answers ``success=False`` with a message while the node keeps serving: no callback lets an
@@ -41,7 +42,8 @@ __all__ = ['PlannerNode', 'main']
 
 T = TypeVar('T')
 
-#: QoS of ~/joint_trajectory and ~/predicted_path: a late-joining executor still gets the plan.
+#: QoS of ~/joint_trajectory and ~/predicted_path: a late-joining recorder still gets the plan
+#: (the executor does not read them: it follows a goal of its ~/follow_trajectory).
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 

@@ -67,7 +67,7 @@ from std_srvs.srv import Trigger
 
 __all__ = ['ExecuteGaitServer', 'LatestMotion', 'OdomHistory']
 
-#: Seconds between publishing the trajectory and its start stamp (the executor gets it first).
+#: Seconds between sending the follow goal and its start stamp (the executor gets it first).
 START_LEAD = 0.2
 #: Seconds to wait for a first /joint_states message before refusing a goal.
 JOINT_STATE_TIMEOUT = 10.0

@@ -11,9 +11,9 @@ arrives). Cancel cancels the follow goal: the robot holds where it is. One goal 
 time and the newest wins, as with joint_trajectory_controller: a new goal preempts the running
 one, which cancels its follow goal (the robot holds, as on cancel) and ends aborted,
 "preempted"; the new goal is then planned from the held joints and sent as a new follow goal.
-Every plan starts from the measured motion
-(:class:`LatestMotion`: the latest /odom twist and /joint_states velocities), so a body still
-gliding from the previous gait is predicted with its momentum.
+Every plan starts from the measured motion (:class:`LatestMotion`: the latest /odom twist and
+/joint_states velocities), so a body still gliding from the previous gait is predicted with
+its momentum.
 
 A goal runs on the planner's own robot: one naming another robot or a system other than the
 robot's is refused at acceptance, gets no serial number and so preempts nothing. No callback
@@ -34,10 +34,9 @@ client's result never comes from a server that died, so liveness is watched apar
 whose executor stops publishing ``~/state`` or the follow feedback (a restarted executor knows
 nothing of the goal), or whose ``/joint_states`` go silent, for ``liveness_timeout`` seconds
 aborts, naming the node that is gone (the executor is told to hold). Until a goal follows the
-executor (while it waits, plans or stops), the server sends a
-heartbeat feedback every ``HEARTBEAT_PERIOD`` s (the last feedback again, or an empty one with
-no fiber coordinates before the first), so that a client can tell a dead planner by feedback
-silence.
+executor (while it waits, plans or stops), the server sends a heartbeat feedback every
+``HEARTBEAT_PERIOD`` s (the last feedback again, or an empty one with no fiber coordinates
+before the first), so that a client can tell a dead planner by feedback silence.
 """
 
 from __future__ import annotations

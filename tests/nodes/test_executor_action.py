@@ -277,29 +277,37 @@ def test_a_topic_message_preempts_the_goal_its_frame_id_is_ignored_and_empty_hol
 def test_a_restarted_executor_does_not_take_a_trajectory_published_before_it(rclpy_context):
     """The topic is volatile: a latched message from before the executor's start is not read."""
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.parameter import Parameter
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from gait_executor.executor_node import ExecutorNode
     from trajectory_msgs.msg import JointTrajectory
 
     node = rclpy.create_node('latched_publisher', context=rclpy_context)
-    latched = node.create_publisher(JointTrajectory, '/gait_executor/joint_trajectory',
+    latched = node.create_publisher(JointTrajectory, '/latched_test/joint_trajectory',
                                     QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                                durability=DurabilityPolicy.TRANSIENT_LOCAL))
     latched.publish(_traj(['a'], [(30.0, (1.0,))]))
-    rig = Rig(rclpy_context)
-    spinner = SingleThreadedExecutor(context=rclpy_context)
+    server = ExecutorNode(context=rclpy_context, parameter_overrides=[
+        Parameter('joints', value=['a', 'b']),
+        Parameter('trajectory_topic', value='/latched_test/joint_trajectory')])
+    spinner = MultiThreadedExecutor(num_threads=2, context=rclpy_context)
     spinner.add_node(node)
+    spinner.add_node(server)
     try:
-        rig.spin_until(lambda: latched.get_subscription_count() > 0, 10, 'discovery')
+        end = time.monotonic() + 10.0
+        while latched.get_subscription_count() == 0:
+            assert time.monotonic() < end, 'the executor did not subscribe'
+            spinner.spin_once(timeout_sec=0.01)
         end = time.monotonic() + 1.5
         while time.monotonic() < end:
             spinner.spin_once(timeout_sec=0.01)
-            rig.spin(0.01)
-        assert rig.server._received == 0 and not rig.server.sampler.running
+        assert server._received == 0 and not server.sampler.running
     finally:
         spinner.shutdown()
+        server.shutdown()
+        server.destroy_node()
         node.destroy_node()
-        rig.close()
 
 
 def test_follow_trajectory_carries_control_msgs_fields_and_codes():

@@ -45,7 +45,7 @@ from gait_common.robot_config import load_robot
 from gait_common.ros import SERVICE_QOS, spin_node, survive
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -175,7 +175,8 @@ class ExecutorNode(Node):
                             qos_profile=SERVICE_QOS, callback_group=group)
         self._feedback_period = 1.0 / float(self.get_parameter('feedback_rate_hz').value)
         # Goals are checked and installed one at a time, in arrival order (their own mutually
-        # exclusive group); their execute callbacks wait concurrently (a reentrant group).
+        # exclusive group: rclpy would take the requests of a reentrant group concurrently);
+        # their execute callbacks still wait concurrently, as tasks.
         self.action_server = ActionServer(
             self, FollowTrajectory, '~/follow_trajectory',
             execute_callback=self.execute_callback,
@@ -184,7 +185,7 @@ class ExecutorNode(Node):
             handle_accepted_callback=self.handle_accepted_callback,
             goal_service_qos_profile=SERVICE_QOS, result_service_qos_profile=SERVICE_QOS,
             cancel_service_qos_profile=SERVICE_QOS,
-            callback_group=ReentrantCallbackGroup())
+            callback_group=MutuallyExclusiveCallbackGroup())
         self._offset = self._ros_now() - time.monotonic()
         self._thread = threading.Thread(target=self.loop.run, name='executor-loop', daemon=True)
         self._thread.start()

@@ -10,9 +10,12 @@ failing that, the YAML of the bag's custom_data ``gait_suite/prediction``, see
 g_{k+1}`` in the fiber group (the displacement from the cycle's start pose, expressed in the
 body frame at that pose: the thesis' "starting at the identity", Section 6.1). The group is
 the one whose coordinates the prediction names (SE(2) ``x, y, theta``, SO(2) ``theta``, SO(3)
-``alpha, beta, gamma``); its operations are those of :mod:`gait_mechanics.lie`, and the
-odometry pose is read as the mock bridge publishes it (SE(2): position and yaw; SO(2): yaw;
-SO(3): the orientation, twist = body angular velocity); per joint, the tracking
+``alpha, beta, gamma``); every fiber goes through the same code: the odometry pose and twist
+are read as the mock bridge publishes them (:func:`gait_mechanics.poses.from_pose_fields`,
+:func:`~gait_mechanics.poses.body_velocity_from_twist`), the pose between two samples is
+interpolated on the group (:func:`~gait_mechanics.poses.interpolate_pose`, never in Euler
+angles, whose rates are singular at beta = +-pi/2) and displacements are group products
+(:mod:`gait_mechanics.poses` on :mod:`gait_mechanics.lie`); per joint, the tracking
 error between commanded (``/joint_commands``) and measured (``/joint_states``) positions; and
 the executor's timing statistics. Figures are drawn by :mod:`gait_experiments.analysis_figures`
 (matplotlib imported only there, lazily).
@@ -41,7 +44,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-from gait_mechanics.lie import GROUPS, LieGroup
+from gait_mechanics.lie import GROUPS, LieGroup, SE2
+from gait_mechanics.poses import (
+    body_velocity_from_twist, compose_all, from_pose_fields, interpolate_pose, relative,
+    relative_path)
 import numpy as np
 import yaml
 
@@ -67,20 +73,14 @@ T_TRAJECTORY, T_EXECUTOR = '/gait_planner/joint_trajectory', '/gait_executor/sta
 MODE_RUNNING = 1
 
 
-def _yaw(q: Any) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
 def se2_relative(a: Sequence[float], b: Sequence[float]) -> np.ndarray:
     """
     Return ``a^{-1} b`` for SE(2) poses ``(x, y, theta)``: ``b`` seen from the frame of ``a``.
 
     :returns: ``(dx, dy, dtheta)`` with ``dx, dy`` in ``a``'s body frame and ``dtheta``
-        unwrapped (``b[2] - a[2]``).
+        unwrapped (``b[2] - a[2]``); :func:`gait_mechanics.poses.relative`.
     """
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return np.array([c * dx + s * dy, -s * dx + c * dy, b[2] - a[2]])
+    return relative(SE2, a, b)
 
 
 @dataclass
@@ -94,14 +94,14 @@ class Series:
     cmd_q: dict[str, np.ndarray] = field(default_factory=dict)
     meas_t: dict[str, np.ndarray] = field(default_factory=dict)
     meas_q: dict[str, np.ndarray] = field(default_factory=dict)
-    #: Odometry: times and poses (x, y, unwrapped yaw), shape (n, 3).
+    #: Odometry: times and the planar picture of the poses (x, y, unwrapped yaw), (n, 3).
     odom_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     odom: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    #: Odometry rates (x_dot, y_dot, yaw_dot) in the odom frame from its twist, shape (n, 3).
-    odom_rate: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    #: Odometry orientation quaternions (x, y, z, w), shape (n, 4), and the body angular
-    #: velocity of the twist, shape (n, 3): the pose of an SO(3) fiber.
+    #: Odometry orientation quaternions (x, y, z, w), shape (n, 4), and the twist in the body
+    #: frame, linear and angular, shape (n, 3) each: with the position, the fiber pose and
+    #: body velocity of every fiber (:func:`gait_mechanics.poses.from_pose_fields`).
     odom_quat: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    odom_linear: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     odom_angular: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     #: Predicted path poses (x, y, yaw), shape (m, 3), in the planner's odom frame.
     path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
@@ -133,9 +133,9 @@ def load_series(path: Path | str) -> Series:
         cmd: dict[str, list[float]] = {}
         meas: dict[str, tuple[list[float], list[float]]] = {}
         odom_t: list[float] = []
-        odom: list[tuple[float, float, float]] = []
-        odom_rate: list[tuple[float, float, float]] = []
+        odom_xy: list[tuple[float, float]] = []
         odom_quat: list[tuple[float, float, float, float]] = []
+        odom_linear: list[tuple[float, float, float]] = []
         odom_angular: list[tuple[float, float, float]] = []
         exec_rows: list[tuple[float, float, int]] = []
         executor_duration: float | None = None
@@ -158,21 +158,20 @@ def load_series(path: Path | str) -> Series:
                 # The odometry's own stamp is when the pose held (bag time is when it arrived).
                 stamp = msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
                 odom_t.append((stamp - out.start_ns) * 1e-9 if stamp else t)
-                odom.append((pose.position.x, pose.position.y, _yaw(pose.orientation)))
-                # nav_msgs/Odometry: twist in the child (body) frame; rates in the odom frame.
-                yaw, tw = odom[-1][2], msg.twist.twist
-                c, s = math.cos(yaw), math.sin(yaw)
-                odom_rate.append((c * tw.linear.x - s * tw.linear.y,
-                                  s * tw.linear.x + c * tw.linear.y, tw.angular.z))
-                q = pose.orientation
-                odom_quat.append((q.x, q.y, q.z, q.w))
+                odom_xy.append((pose.position.x, pose.position.y))
+                odom_quat.append(_xyzw(pose.orientation))
+                # nav_msgs/Odometry: the twist is in the child (body) frame.
+                tw = msg.twist.twist
+                odom_linear.append((tw.linear.x, tw.linear.y, tw.linear.z))
                 odom_angular.append((tw.angular.x, tw.angular.y, tw.angular.z))
             elif message.topic == T_PREDICTION:
                 out.prediction = msg
             elif message.topic == T_PATH:
                 out.path = np.array([(p.pose.position.x, p.pose.position.y,
-                                      _yaw(p.pose.orientation)) for p in msg.poses]
-                                    ).reshape(-1, 3)
+                                      *_xyzw(p.pose.orientation)) for p in msg.poses]
+                                    ).reshape(-1, 6)
+                out.path = from_pose_fields(SE2, out.path[:, 0], out.path[:, 1],
+                                            out.path[:, 2:]).reshape(-1, 3)
                 if len(out.path):
                     out.path[:, 2] = np.unwrap(out.path[:, 2])
             elif message.topic == T_TRAJECTORY:
@@ -193,10 +192,11 @@ def load_series(path: Path | str) -> Series:
     out.meas_t = {k: np.array(v[0]) for k, v in meas.items()}
     out.meas_q = {k: np.array(v[1]) for k, v in meas.items()}
     out.odom_t = np.array(odom_t)
-    out.odom = np.array(odom).reshape(-1, 3)
-    out.odom_rate = np.array(odom_rate).reshape(-1, 3)
     out.odom_quat = np.array(odom_quat, dtype=float).reshape(-1, 4)
+    out.odom_linear = np.array(odom_linear, dtype=float).reshape(-1, 3)
     out.odom_angular = np.array(odom_angular, dtype=float).reshape(-1, 3)
+    xy = np.array(odom_xy, dtype=float).reshape(-1, 2)
+    out.odom = from_pose_fields(SE2, xy[:, 0], xy[:, 1], out.odom_quat).reshape(-1, 3)
     if len(out.odom):
         out.odom[:, 2] = np.unwrap(out.odom[:, 2])
     if exec_rows:
@@ -342,57 +342,39 @@ def fiber_group(coords: Sequence[str]) -> LieGroup | None:
 
 @dataclass(frozen=True)
 class _FiberOdometry:
-    """The odometry as fiber poses: times (n,), coordinates (n, dim), coordinate rates."""
+    """The odometry as fiber poses: times (n,), coordinates (n, dim), body velocities (n, dim)."""
 
     group: LieGroup
     t: np.ndarray
     poses: np.ndarray
-    rates: np.ndarray
-
-
-def _rotation_vectors(quat: np.ndarray) -> np.ndarray:
-    """Return the rotation vectors (n, 3) of unit quaternions (x, y, z, w) (n, 4)."""
-    norm = np.linalg.norm(quat, axis=1, keepdims=True)
-    q = np.where(norm > 0, quat / np.where(norm > 0, norm, 1.0), [0.0, 0.0, 0.0, 1.0])
-    q = np.where(q[:, 3:] < 0, -q, q)  # the same rotation, angle in [0, pi]
-    v = q[:, :3]
-    sin_half = np.linalg.norm(v, axis=1)
-    angle = 2.0 * np.arctan2(sin_half, q[:, 3])
-    scale = np.where(sin_half > 1e-12, angle / np.where(sin_half > 1e-12, sin_half, 1.0), 2.0)
-    return v * scale[:, None]
+    #: Body velocities from the twist, or None when the odometry has no (finite) twist.
+    xi: np.ndarray | None
 
 
 def _fiber_odometry(series: Series, group: LieGroup) -> _FiberOdometry:
-    """Return the odometry of ``series`` in the coordinates of ``group``."""
-    if group.name == 'SE(2)':
-        poses, rates = series.odom, series.odom_rate
-    elif group.name == 'SO(2)':
-        poses, rates = series.odom[:, 2:3], series.odom_rate[:, 2:3]
-    else:  # SO(3): the orientation itself; the twist is the body angular velocity
-        poses = group.coords(group.exp_matrix(_rotation_vectors(series.odom_quat)))
-        poses = poses.reshape(-1, group.dim)
-        if group.angle_indices and len(poses):
-            idx = list(group.angle_indices)
-            poses[:, idx] = np.unwrap(poses[:, idx], axis=0)
-        with np.errstate(all='ignore'):
-            rates = np.einsum('nij,nj->ni', group.body_to_rates(poses), series.odom_angular)
-    return _FiberOdometry(group, series.odom_t, np.asarray(poses, float),
-                          np.asarray(rates, float))
+    """Return the odometry of ``series`` as poses and body velocities of ``group``."""
+    poses = from_pose_fields(group, series.odom[:, 0], series.odom[:, 1], series.odom_quat)
+    poses = np.asarray(poses, dtype=float).reshape(-1, group.dim)
+    if group.angle_indices and len(poses):
+        idx = list(group.angle_indices)
+        poses[:, idx] = np.unwrap(poses[:, idx], axis=0)
+    xi: np.ndarray | None = None
+    if len(series.odom_linear) == len(poses) == len(series.odom_angular):
+        xi = body_velocity_from_twist(group, series.odom_linear, series.odom_angular)
+        xi = np.asarray(xi, dtype=float).reshape(-1, group.dim)
+        if not np.any(xi):
+            xi = None  # no twist recorded: the geodesic between samples
+    return _FiberOdometry(group, series.odom_t, poses, xi)
 
 
 def relative_motion(group: LieGroup, poses: np.ndarray) -> np.ndarray:
     """
     Return ``g_0^{-1} g_k`` for each pose ``g_k`` of a path (coordinates, shape (n, dim)).
 
-    The group operations are those of :mod:`gait_mechanics.lie`; angle coordinates are
-    unwrapped along the path, so that a turn of more than pi stays a turn of more than pi.
+    :func:`gait_mechanics.poses.relative_path`: angle coordinates are unwrapped along the
+    path, so that a turn of more than pi stays a turn of more than pi.
     """
-    poses = np.asarray(poses, dtype=float).reshape(-1, group.dim)
-    rel = np.asarray(group.compose(group.inverse(poses[0]), poses), dtype=float)
-    if group.angle_indices:
-        idx = list(group.angle_indices)
-        rel[:, idx] = np.unwrap(rel[:, idx], axis=0)
-    return rel
+    return relative_path(group, poses)
 
 
 def _measured(odometry: _FiberOdometry | None, t0: float, t1: float) -> np.ndarray | None:
@@ -403,37 +385,33 @@ def _measured(odometry: _FiberOdometry | None, t0: float, t1: float) -> np.ndarr
     if len(ts) < 2 or t0 < ts[0] - 0.05 or t1 > ts[-1] + 0.05:
         return None
     inside = (ts > t0) & (ts < t1)
-    path = np.vstack([_interp_pose(ts, odometry.poses, odometry.rates, t0),
-                      odometry.poses[inside],
-                      _interp_pose(ts, odometry.poses, odometry.rates, t1)])
+    path = np.vstack([_pose_at(odometry, t0), odometry.poses[inside], _pose_at(odometry, t1)])
     return relative_motion(odometry.group, path)[-1]
 
 
 def _odom_pose(series: Series, t: float) -> np.ndarray:
-    """Return the planar odometry pose (x, y, yaw) at time t (see :func:`_interp_pose`)."""
-    return _interp_pose(series.odom_t, series.odom, series.odom_rate, t)
+    """Return the planar odometry pose (x, y, yaw) at time t (see :func:`_pose_at`)."""
+    return _pose_at(_fiber_odometry(series, SE2), t)
 
 
-def _interp_pose(ts: np.ndarray, poses: np.ndarray, rates: np.ndarray, t: float) -> np.ndarray:
+def _pose_at(odometry: _FiberOdometry, t: float) -> np.ndarray:
     """
-    Return the pose (fiber coordinates) at time t from samples of poses and their rates.
+    Return the fiber pose at time t from the odometry samples and their body velocities.
 
-    Between two samples the pose is the cubic Hermite interpolant of the poses and their
-    rates (from the twist), exact to fourth order; linear when the odometry has no twist.
-    Samples may be tens of milliseconds apart on a loaded machine, and a moving body curves
-    in between.
+    Between two samples the pose follows :func:`gait_mechanics.poses.interpolate_pose` (the
+    cubic Hermite curve in the Lie algebra, exact for a constant body velocity), or the
+    geodesic at constant speed where the odometry has no finite twist. Samples may be tens of
+    milliseconds apart on a loaded machine, and a moving body curves in between. Outside the
+    samples, the nearest one.
     """
+    ts, poses, xi = odometry.t, odometry.poses, odometry.xi
     k = int(np.clip(np.searchsorted(ts, t) - 1, 0, len(ts) - 2))
     h = float(ts[k + 1] - ts[k])
-    s = float(np.clip((t - ts[k]) / h, 0.0, 1.0)) if h > 0 else 0.0
-    p0, p1 = poses[k], poses[k + 1]
-    if len(rates) != len(ts) or not np.any(rates) or not (
-            np.all(np.isfinite(rates[k])) and np.all(np.isfinite(rates[k + 1]))):
-        return p0 + s * (p1 - p0)
-    m0, m1 = rates[k] * h, rates[k + 1] * h
-    h00, h10 = 2 * s ** 3 - 3 * s ** 2 + 1, s ** 3 - 2 * s ** 2 + s
-    h01, h11 = -2 * s ** 3 + 3 * s ** 2, s ** 3 - s ** 2
-    return h00 * p0 + h10 * m0 + h01 * p1 + h11 * m1
+    x0 = x1 = None
+    if xi is not None and np.all(np.isfinite(xi[k])) and np.all(np.isfinite(xi[k + 1])):
+        x0, x1 = xi[k], xi[k + 1]
+    return interpolate_pose(odometry.group, poses[k], x0, poses[k + 1], x1, h,
+                            float(t - ts[k]))
 
 
 def _window(series: Series) -> tuple[np.ndarray, np.ndarray] | None:
@@ -575,26 +553,14 @@ def _tuple(values: Any) -> tuple[float, ...] | None:
     return None if values is None else tuple(float(v) for v in values)
 
 
+def _xyzw(q: Any) -> tuple[float, float, float, float]:
+    return float(q.x), float(q.y), float(q.z), float(q.w)
+
+
 def _diff(measured: Any, predicted: Sequence[float]) -> tuple[float, ...] | None:
     if measured is None or not len(predicted) or len(measured) != len(predicted):
         return None
     return tuple(float(m - p) for m, p in zip(measured, predicted, strict=True))
-
-
-def compose_all(group: LieGroup, steps: Sequence[Sequence[float]]) -> np.ndarray:
-    """
-    Return the product ``h_1 h_2 ... h_n`` of fiber displacements (coordinates) in ``group``.
-
-    Angle coordinates are unwrapped along the partial products (as along a path).
-    """
-    partial = [np.asarray(group.identity(), dtype=float)]
-    for step in steps:
-        partial.append(np.asarray(group.compose(partial[-1], step), dtype=float))
-    products = np.array(partial)
-    if group.angle_indices:
-        idx = list(group.angle_indices)
-        products[:, idx] = np.unwrap(products[:, idx], axis=0)
-    return products[-1]
 
 
 def _tracking(series: Series) -> list[JointTracking]:

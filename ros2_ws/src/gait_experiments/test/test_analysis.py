@@ -235,23 +235,34 @@ def test_each_cycle_has_its_own_prediction_when_the_planner_gives_it(tmp_path: P
 
 def test_odometry_between_sparse_samples_follows_the_twist() -> None:
     """
-    A body on a circle, odometry every 0.1 s with its twist: the pose between samples.
+    A body speeding up on a circle, odometry every 0.1 s with its twist: the pose between.
 
-    The cubic Hermite interpolant of poses and twist-derived rates is compared with the
-    circle itself; linear interpolation of the same samples is 100x worse.
+    Heading ``theta(t) = w t + a t^2 / 2`` on a circle of radius R: body velocity
+    ``(R theta', 0, theta')``. The interpolant of poses and twists is compared with the circle
+    itself; the same samples without their twist (the geodesic at constant speed, exact only
+    for a constant body velocity) are 100x worse.
     """
     from gait_experiments.analysis import _odom_pose, Series
 
-    w, v = 1.5, 1.2  # yaw rate, forward speed: a circle of radius v / w
+    w, a, R = 1.5, 2.0, 0.8
+
+    def theta(t: float) -> float:
+        return w * t + 0.5 * a * t * t
 
     def exact(t: float) -> np.ndarray:
-        return np.array([v / w * math.sin(w * t), v / w * (1 - math.cos(w * t)), w * t])
+        return np.array([R * math.sin(theta(t)), R * (1 - math.cos(theta(t))), theta(t)])
 
     ts = np.arange(0.0, 2.0, 0.1)
     poses = np.array([exact(t) for t in ts])
-    rates = np.array([(v * math.cos(w * t), v * math.sin(w * t), w) for t in ts])
-    series = Series(odom_t=ts, odom=poses, odom_rate=rates)
-    linear = Series(odom_t=ts, odom=poses, odom_rate=np.zeros_like(rates))
+    quat = np.array([(0.0, 0.0, math.sin(theta(t) / 2), math.cos(theta(t) / 2)) for t in ts])
+    rate = w + a * ts
+    linear_twist = np.stack([R * rate, 0 * ts, 0 * ts], 1)   # body frame: forward
+    angular_twist = np.stack([0 * ts, 0 * ts, rate], 1)
+    series = Series(odom_t=ts, odom=poses, odom_quat=quat, odom_linear=linear_twist,
+                    odom_angular=angular_twist)
+    linear = Series(odom_t=ts, odom=poses, odom_quat=quat,
+                    odom_linear=np.zeros_like(linear_twist),
+                    odom_angular=np.zeros_like(angular_twist))
     for t in (0.05, 0.73, 1.41):
         err = np.max(np.abs(_odom_pose(series, t) - exact(t)))
         err_linear = np.max(np.abs(_odom_pose(linear, t) - exact(t)))

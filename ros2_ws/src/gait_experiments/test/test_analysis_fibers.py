@@ -118,6 +118,36 @@ def test_so3_cycles_are_measured_and_composed_in_so3(tmp_path: Path) -> None:
     assert result.measured_execution_net == pytest.approx(abg(whole), abs=TOL)
 
 
+@pytest.mark.parametrize('lock_at', [LEAD + PERIOD, LEAD + PERIOD + 0.003])
+def test_so3_cycle_boundary_at_gimbal_lock(tmp_path: Path, lock_at: float) -> None:
+    """
+    A sim_rr_pivot-like run whose orientation has beta = pi/2 at the boundary of cycles 1
+    and 2 (a steady body angular velocity, so the boundary pose lies between two odometry
+    samples 20 ms apart, 7 and 13 ms from the lock).
+
+    The Euler angles' rates are singular there (alpha and gamma are not defined at the lock):
+    interpolating the boundary pose in the coordinates gave cycle displacements off by up to
+    2 rad. On the group the pose between samples is exact for a steady rotation.
+    """
+    w = np.array([0.3, 0.5, 0.2])
+    lock = Rotation.from_euler('ZYX', [0.4, np.pi / 2, 0.3])
+    start = lock * Rotation.from_rotvec(-w * lock_at)     # at tau = lock_at: the lock
+    ws = (w, w, w)
+    expected = abg(Rotation.from_rotvec(w * PERIOD))
+    path = tmp_path / 'lock'
+    synth_bag(path, ['alpha', 'beta', 'gamma'], ws, [list(expected)] * CYCLES, start=start,
+              w_approach=w)
+    result = analyze_bag(path)
+    assert len(result.cycles) == CYCLES
+    for cycle in result.cycles[:2]:   # both ends between samples of a steady rotation
+        assert np.all(np.isfinite(cycle.measured))
+        assert cycle.measured == pytest.approx(expected, abs=1e-8)
+    # The last cycle ends where the rotation stops (a jump of the twist between samples).
+    assert result.cycles[2].measured == pytest.approx(expected, abs=TOL)
+    net = Rotation.from_rotvec(w * PERIOD * CYCLES)
+    assert result.measured_net == pytest.approx(abg(net), abs=TOL)
+
+
 def test_so2_turns_more_than_pi_over_the_cycles(tmp_path: Path) -> None:
     """A planar rotation of 1.4 rad per cycle: 4.2 rad in all, unwrapped."""
     ws = tuple(np.array([0.0, 0.0, 0.7]) for _ in range(CYCLES))

@@ -134,18 +134,35 @@ def group_of(group: LieGroup | str) -> LieGroup:
     return group_by_name(str(group))
 
 
+def _planar(group: LieGroup) -> bool:
+    return group is SE2 or group is SO2
+
+
 def compose(group: LieGroup | str, g: object, h: object) -> np.ndarray:
-    """Return the coordinates of ``g h`` (:meth:`LieGroup.compose`)."""
-    return group_of(group).compose(g, h)
+    """
+    Return the coordinates of ``g h`` (:meth:`LieGroup.compose`).
+
+    In SE(2) and SO(2) the angle is ``g_theta + h_theta`` itself (planar rotations add), not
+    wrapped into (-pi, pi].
+    """
+    grp = group_of(group)
+    g_arr, h_arr = np.asarray(g, dtype=float), np.asarray(h, dtype=float)
+    out = np.asarray(grp.compose(g_arr, h_arr), dtype=float)
+    if _planar(grp):
+        i = grp.angle_indices[0]
+        out[..., i] = g_arr[..., i] + h_arr[..., i]
+    return out
 
 
 def inverse(group: LieGroup | str, g: object) -> np.ndarray:
-    """Return the coordinates of ``g^-1`` (:meth:`LieGroup.inverse`)."""
-    return group_of(group).inverse(g)
-
-
-def _planar(group: LieGroup) -> bool:
-    return group is SE2 or group is SO2
+    """Return the coordinates of ``g^-1`` (:meth:`LieGroup.inverse`; planar angle ``-theta``)."""
+    grp = group_of(group)
+    g_arr = np.asarray(g, dtype=float)
+    out = np.asarray(grp.inverse(g_arr), dtype=float)
+    if _planar(grp):
+        i = grp.angle_indices[0]
+        out[..., i] = -g_arr[..., i]
+    return out
 
 
 def relative(group: LieGroup | str, a: object, b: object) -> np.ndarray:
@@ -156,12 +173,7 @@ def relative(group: LieGroup | str, a: object, b: object) -> np.ndarray:
     an unwrapped angle stays unwrapped; in SO(3) the coordinates of the product.
     """
     grp = group_of(group)
-    a_arr, b_arr = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    rel = np.asarray(grp.compose(grp.inverse(a_arr), b_arr), dtype=float)
-    if _planar(grp):
-        i = grp.angle_indices[0]
-        rel[..., i] = b_arr[..., i] - a_arr[..., i]
-    return rel
+    return compose(grp, inverse(grp, a), b)
 
 
 def relative_path(group: LieGroup | str, poses: object) -> np.ndarray:
@@ -190,7 +202,7 @@ def compose_all(group: LieGroup | str, steps: object) -> np.ndarray:
     grp = group_of(group)
     partial = [np.asarray(grp.identity(), dtype=float)]
     for step in np.asarray(steps, dtype=float).reshape(-1, grp.dim):
-        partial.append(np.asarray(grp.compose(partial[-1], step), dtype=float))
+        partial.append(compose(grp, partial[-1], step))
     products = np.array(partial)
     if grp.angle_indices:
         idx = list(grp.angle_indices)
@@ -198,8 +210,8 @@ def compose_all(group: LieGroup | str, steps: object) -> np.ndarray:
     return products[-1]
 
 
-def interpolate_pose(group: LieGroup | str, g0: object, xi0: object, g1: object,
-                     xi1: object, T: float, t: float) -> np.ndarray:
+def interpolate_pose(group: LieGroup | str, g0: object, xi0: object | None, g1: object,
+                     xi1: object | None, T: float, t: float) -> np.ndarray:
     """
     Return the pose at time t in [0, T] between two samples with their body velocities.
 
@@ -207,13 +219,14 @@ def interpolate_pose(group: LieGroup | str, g0: object, xi0: object, g1: object,
     ``eta(0) = 0, eta'(0) = xi0`` to ``eta(T) = d = log(g0^-1 g1)``,
     ``eta'(T) = dexp_{-d}^{-1} xi1 ~ xi1 + [d, xi1] / 2 + [d, [d, xi1]] / 12`` (the body
     velocity of ``g0 exp(eta)`` is ``dexp_{-eta} eta'``). Exact for a constant body
-    velocity (a circle in SE(2), a steady rotation in SO(3)); with zero velocities it is the
-    geodesic ``g0 exp((t/T)^2 (3 - 2 t/T) d)``. The curve lies on the group in every fiber,
+    velocity (a circle in SE(2), a steady rotation in SO(3)). Without velocities (None) it
+    is the geodesic at constant speed ``g0 exp(t/T d)``. The curve lies on the group in every
+    fiber,
     whatever the coordinates do (no Euler-angle interpolation). SE(2) and SO(2) keep g0's
     unwrapped angle (``theta0 + eta_theta(t)``).
 
-    :param g0: pose at t = 0 (coordinates, (dim,)); ``xi0`` its body velocity.
-    :param g1: pose at t = T; ``xi1`` its body velocity.
+    :param g0: pose at t = 0 (coordinates, (dim,)); ``xi0`` its body velocity, or None.
+    :param g1: pose at t = T; ``xi1`` its body velocity, or None (both or neither).
     :param T: time between the samples, > 0 (else g0 is returned).
     :returns: coordinates (dim,).
     """
@@ -221,12 +234,15 @@ def interpolate_pose(group: LieGroup | str, g0: object, xi0: object, g1: object,
     g0 = np.asarray(g0, dtype=float)
     if not T > 0:
         return g0.copy()
-    xi0, xi1 = np.asarray(xi0, dtype=float), np.asarray(xi1, dtype=float)
     d = np.asarray(grp.log(grp.compose(grp.inverse(g0), g1)), dtype=float)
-    ad = grp.ad(d)
-    end_rate = xi1 + 0.5 * (ad @ xi1) + (ad @ (ad @ xi1)) / 12.0
-    eta = cubic_hermite(np.zeros_like(d), xi0, d, end_rate, float(T),
-                        float(min(max(t, 0.0), T)))[0]
+    t = float(min(max(t, 0.0), T))
+    if xi0 is None or xi1 is None:
+        eta = d * (t / T)
+    else:
+        xi0, xi1 = np.asarray(xi0, dtype=float), np.asarray(xi1, dtype=float)
+        ad = grp.ad(d)
+        end_rate = xi1 + 0.5 * (ad @ xi1) + (ad @ (ad @ xi1)) / 12.0
+        eta = cubic_hermite(np.zeros_like(d), xi0, d, end_rate, float(T), t)[0]
     out = np.asarray(grp.coords(grp.matrix(g0) @ grp.exp_matrix(eta)), dtype=float)
     if _planar(grp):
         i = grp.angle_indices[0]

@@ -31,7 +31,7 @@ ALLOWED = {
     'gait_mechanics': set(),
     'gait_common': {'gait_mechanics'},
     'gait_planner': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
-    'gait_executor': {'gait_common', 'gait_interfaces'},
+    'gait_executor': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
     'gait_experiments': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
     'servo_bridge': {'gait_mechanics', 'gait_common', 'gait_interfaces'},
     'gait_bringup': set(PACKAGES) | {'gait_interfaces'},
@@ -39,6 +39,12 @@ ALLOWED = {
 #: The only gait_mechanics modules that gait_common may import (they import no sympy).
 COMMON_MAY_USE = {'gait_mechanics', 'gait_mechanics.catalog', 'gait_mechanics.errors',
                   'gait_mechanics.model', 'gait_mechanics.timing'}
+#: The light modules of gait_mechanics every node package may use (numpy only, no sympy or
+#: scipy): interpolation, poses and what they import. The executor and the experiments
+#: package use no other; the bridges none other at module level (the mock bridge loads the
+#: model when its node starts).
+LIGHT_MECHANICS = {'gait_mechanics', 'gait_mechanics.errors', 'gait_mechanics.lie',
+                   'gait_mechanics.interpolation', 'gait_mechanics.poses'}
 #: Third-party modules the mechanics core may import (besides the standard library).
 MECHANICS_THIRD_PARTY = {'numpy', 'scipy', 'sympy', 'matplotlib'}
 
@@ -256,6 +262,25 @@ def test_common_uses_only_the_light_modules_of_mechanics() -> None:
     assert not bad, '\n'.join(bad)
 
 
+def test_the_light_mechanics_modules_import_only_each_other_and_numpy() -> None:
+    _, edges = _graph()
+    bad = sorted({f'{e.source}:{e.line} imports {e.target}' for e in edges
+                  if e.source in LIGHT_MECHANICS
+                  and ((e.target.startswith('gait_mechanics') and e.target not in LIGHT_MECHANICS)
+                       or e.target.split('.')[0] in {'sympy', 'scipy', 'matplotlib'})})
+    assert not bad, '\n'.join(bad)
+
+
+@pytest.mark.parametrize('package', ['gait_executor', 'gait_experiments', 'servo_bridge'])
+def test_node_packages_use_only_the_light_mechanics_modules(package: str) -> None:
+    _, edges = _graph()
+    bad = sorted({f'{e.source}:{e.line} imports {e.target}' for e in edges
+                  if e.source.split('.')[0] == package and e.target.startswith('gait_mechanics')
+                  and e.target not in LIGHT_MECHANICS
+                  and not (package == 'servo_bridge' and e.lazy)})
+    assert not bad, '\n'.join(bad)
+
+
 def test_planning_is_ros_free() -> None:
     _, edges = _graph()
     bad = sorted({f'{e.source}:{e.line} imports {e.target}' for e in edges
@@ -265,11 +290,14 @@ def test_planning_is_ros_free() -> None:
 
 @pytest.mark.parametrize('module', ['gait_common.robot_config', 'gait_common.ros',
                                     'servo_bridge.bridge_node', 'gait_executor.executor_node',
-                                    'gait_bringup.gaitctl'])
+                                    'gait_bringup.gaitctl', 'gait_mechanics.poses',
+                                    'servo_bridge.mock_bridge_node'])
 def test_light_modules_pull_in_no_sympy(module: str) -> None:
     loaded = _loaded_by(module)
     assert module.split('.')[0] in loaded
     assert 'sympy' not in loaded, f'importing {module} imports sympy'
+    if module.startswith(('gait_mechanics', 'gait_executor')):
+        assert 'scipy' not in loaded, f'importing {module} imports scipy'
 
 
 def test_loading_a_robot_file_pulls_in_no_sympy() -> None:

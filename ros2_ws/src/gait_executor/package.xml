@@ -11,6 +11,7 @@
   <depend>gait_interfaces</depend>
   <depend>rcl_interfaces</depend>
   <depend>gait_common</depend>
+  <depend>gait_mechanics</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>

@@ -14,7 +14,8 @@ the active trajectory. Like ``joint_trajectory_controller/trajectory.cpp``:
 - the current commanded state (position, velocity, acceleration) is prepended at the moment
   the trajectory takes over, so replacing a running trajectory causes no jump;
 - between knots the interpolation is linear (positions only), cubic Hermite (positions and
-  velocities) or quintic (positions, velocities and accelerations), by the fields present;
+  velocities) or quintic (positions, velocities and accelerations), by the fields present
+  (:mod:`gait_mechanics.interpolation`);
 - after the last knot the last position is held with zero velocity.
 
 Times are seconds in one time base chosen by the caller (the executor uses ROS time).
@@ -26,6 +27,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 import math
 
+from gait_mechanics.interpolation import cubic_hermite, quintic
 import numpy as np
 
 __all__ = [
@@ -190,24 +192,12 @@ def interpolate(degree: int, duration: float, start: tuple[np.ndarray, ...],
     p1, v1, a1 = end
     T = duration
     s = min(max(s, 0.0), T)
-    d = p1 - p0
     if degree == 1:
-        v = d / T
+        v = (p1 - p0) / T
         return p0 + v * s, v, np.zeros_like(p0)
     if degree == 3:
-        c2 = (3.0 * d - (2.0 * v0 + v1) * T) / T ** 2
-        c3 = (-2.0 * d + (v0 + v1) * T) / T ** 3
-        return (p0 + s * (v0 + s * (c2 + s * c3)), v0 + s * (2.0 * c2 + 3.0 * c3 * s),
-                2.0 * c2 + 6.0 * c3 * s)
-    c2 = 0.5 * a0
-    c3 = (20.0 * d - (8.0 * v1 + 12.0 * v0) * T - (3.0 * a0 - a1) * T ** 2) / (2.0 * T ** 3)
-    c4 = (-30.0 * d + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T ** 2) / \
-        (2.0 * T ** 4)
-    c5 = (12.0 * d - 6.0 * (v1 + v0) * T + (a1 - a0) * T ** 2) / (2.0 * T ** 5)
-    pos = p0 + s * (v0 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-    vel = v0 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))
-    acc = 2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))
-    return pos, vel, acc
+        return cubic_hermite(p0, v0, p1, v1, T, s)
+    return quintic(p0, v0, a0, p1, v1, a1, T, s)
 
 
 class _Active:

@@ -11,6 +11,8 @@ import math
 from pathlib import Path
 from typing import Any
 
+from gait_mechanics.lie import SE2
+from gait_mechanics.poses import compose, relative_path
 import numpy as np
 
 from .analysis import AnalysisResult, se2_relative, Series
@@ -42,7 +44,7 @@ def _draw_body(ax: Any, pose: np.ndarray, size: float, color: str) -> None:
 def _relative_path(poses: np.ndarray) -> np.ndarray:
     if not len(poses):
         return poses
-    return np.array([se2_relative(poses[0], p) for p in poses])
+    return relative_path(SE2, poses)
 
 
 def write_figures(result: AnalysisResult, series: Series, out: Path | str) -> list[str]:
@@ -108,8 +110,7 @@ def write_figures(result: AnalysisResult, series: Series, out: Path | str) -> li
         for cycle in result.cycles:
             step = dict(zip(result.fiber_coordinates, cycle.predicted, strict=False))
             d = np.array([step.get('x', 0.0), step.get('y', 0.0), step.get('theta', 0.0)])
-            c, s_ = math.cos(pose[2]), math.sin(pose[2])
-            pose = pose + np.array([c * d[0] - s_ * d[1], s_ * d[0] + c * d[1], d[2]])
+            pose = compose(SE2, pose, d)
             chain.append(pose)
         chain_a = np.array(chain)
         ax.plot(chain_a[:, 0], chain_a[:, 1], 'o:', color='tab:blue', ms=4,

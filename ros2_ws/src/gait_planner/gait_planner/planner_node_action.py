@@ -49,6 +49,7 @@ from gait_interfaces.action import ExecuteGait
 from gait_interfaces.msg import ExecutorState
 from gait_planner import planning
 from gait_mechanics.lie import group_by_name
+from gait_mechanics.poses import from_pose_fields
 from gait_planner.planner_node_link import LinkWatch
 from gait_planner.planner_node_msgs import request_from_msg, trajectory_msg, twist_values
 from gait_common.ros import SERVICE_QOS, survive
@@ -157,15 +158,7 @@ class OdomHistory:
         x, y, z, w = o.x, o.y, o.z, o.w
         if not all(math.isfinite(v) for v in (p.x, p.y, x, y, z, w)):
             return
-        if group.name == 'SO(3)':
-            R = np.array([
-                [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-            coords = np.asarray(group.coords(R), float)
-        else:
-            yaw = 2.0 * math.atan2(z, w)
-            coords = np.array([p.x, p.y, yaw]) if group.name == 'SE(2)' else np.array([yaw])
+        coords = from_pose_fields(group, p.x, p.y, (x, y, z, w))
         with self._lock:
             if group is not self._group:  # the group changed meanwhile: not its pose
                 return

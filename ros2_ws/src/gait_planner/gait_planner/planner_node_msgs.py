@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from builtin_interfaces.msg import Duration, Time
 from gait_interfaces.msg import GaitInfo, GaitPrediction
+from gait_mechanics.poses import to_pose_fields
 from gait_planner import planning
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -76,21 +76,11 @@ def pose_to_xy_yaw(group: str, pose: Any) -> tuple[float, float, float, tuple[fl
     Return (x, y, yaw, quaternion xyzw) of a fiber pose for a planar picture of the motion.
 
     SE(2): (x, y, theta); SO(2): (0, 0, theta); SO(3) with L_g = Rz(gamma) Ry(beta) Rx(alpha):
-    the quaternion of that rotation and yaw = gamma.
+    the quaternion of that rotation and yaw = gamma (:func:`gait_mechanics.poses.to_pose_fields`;
+    the yaw is the pose's last coordinate, unwrapped as it is).
     """
-    if group == 'SE(2)':
-        x, y, th = (float(v) for v in pose)
-        return x, y, th, (0.0, 0.0, math.sin(th / 2), math.cos(th / 2))
-    if group == 'SO(2)':
-        th = float(pose[0])
-        return 0.0, 0.0, th, (0.0, 0.0, math.sin(th / 2), math.cos(th / 2))
-    alpha, beta, gamma = (float(v) for v in pose)
-    cr, sr = math.cos(alpha / 2), math.sin(alpha / 2)
-    cp, sp = math.cos(beta / 2), math.sin(beta / 2)
-    cy, sy = math.cos(gamma / 2), math.sin(gamma / 2)
-    quat = (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
-    return 0.0, 0.0, gamma, quat
+    x, y, quat = to_pose_fields(group, pose)
+    return x, y, float(np.asarray(pose, dtype=float).reshape(-1)[-1]), quat
 
 
 def path_msg(plan: planning.Plan, stamp: Time, frame_id: str = 'odom') -> Path:

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import math
 from typing import Any
 
+from gait_mechanics import interpolation
 import numpy as np
 
 __all__ = ['Approach', 'Departure', 'JointSpec', 'approach', 'departure', 'quintic',
@@ -69,19 +70,15 @@ def quintic(q0: np.ndarray, q1: np.ndarray, v1: np.ndarray, a1: np.ndarray, T: f
     """
     Evaluate the quintic from (q0, 0, 0) at t = 0 to (q1, v1, a1) at t = T.
 
+    :func:`gait_mechanics.interpolation.quintic` from rest.
+
     :returns: positions, velocities, accelerations, each of shape (m, len(t)).
     """
     s = np.asarray(t, float)[None, :]
-    d = (q1 - q0)[:, None]
-    v1 = v1[:, None]
-    a1 = a1[:, None]
-    c3 = (20 * d - 8 * v1 * T + a1 * T ** 2) / (2 * T ** 3)
-    c4 = (-30 * d + 14 * v1 * T - 2 * a1 * T ** 2) / (2 * T ** 4)
-    c5 = (12 * d - 6 * v1 * T + a1 * T ** 2) / (2 * T ** 5)
-    pos = q0[:, None] + s ** 3 * (c3 + s * (c4 + s * c5))
-    vel = s ** 2 * (3 * c3 + s * (4 * c4 + 5 * c5 * s))
-    acc = s * (6 * c3 + s * (12 * c4 + 20 * c5 * s))
-    return pos, vel, acc
+    q0 = np.asarray(q0, float)[:, None]
+    return interpolation.quintic(q0, 0.0, 0.0, np.asarray(q1, float)[:, None],
+                                 np.asarray(v1, float)[:, None], np.asarray(a1, float)[:, None],
+                                 float(T), s)
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ from typing import Any
 from gait_common.robot_config import load_robot
 from gait_common.text import elide
 from gait_common.ros import spin_node, survive
+from gait_mechanics.poses import to_pose_fields, twist_from_body_velocity
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
@@ -43,17 +44,10 @@ def fiber_quaternion(group: str, pose: Any) -> tuple[float, float, float, float]
     Return the orientation quaternion (x, y, z, w) of a fiber pose.
 
     SE(2) (x, y, theta) and SO(2) (theta): a rotation by theta about z. SO(3)
-    (alpha, beta, gamma) with L_g = Rz(gamma) Ry(beta) Rx(alpha) (errata): that rotation.
+    (alpha, beta, gamma) with L_g = Rz(gamma) Ry(beta) Rx(alpha) (errata): that rotation
+    (:func:`gait_mechanics.poses.to_pose_fields`).
     """
-    if group in ('SE(2)', 'SO(2)'):
-        th = float(pose[-1])
-        return 0.0, 0.0, math.sin(th / 2), math.cos(th / 2)
-    alpha, beta, gamma = (float(v) for v in pose)
-    cr, sr = math.cos(alpha / 2), math.sin(alpha / 2)
-    cp, sp = math.cos(beta / 2), math.sin(beta / 2)
-    cy, sy = math.cos(gamma / 2), math.sin(gamma / 2)
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+    return to_pose_fields(group, pose).quaternion
 
 
 class MockBridgeNode(Node):
@@ -192,21 +186,14 @@ class MockBridgeNode(Node):
             self.get_logger().error('the twin reached a singular shape (non-finite motion)',
                                     throttle_duration_sec=1.0)
             return
-        if self.group_name == 'SE(2)':
-            odom.pose.pose.position.x = float(pose[0])
-            odom.pose.pose.position.y = float(pose[1])
-            odom.twist.twist.linear.x = float(xi[0])
-            odom.twist.twist.linear.y = float(xi[1])
-            odom.twist.twist.angular.z = float(xi[2])
-        elif self.group_name == 'SO(2)':
-            odom.twist.twist.angular.z = float(xi[0])
-        else:
-            odom.twist.twist.angular.x = float(xi[0])
-            odom.twist.twist.angular.y = float(xi[1])
-            odom.twist.twist.angular.z = float(xi[2])
-        q = fiber_quaternion(self.group_name, pose)
+        fields = to_pose_fields(self.group_name, pose)
+        linear, angular = twist_from_body_velocity(self.group_name, xi)
+        odom.pose.pose.position.x, odom.pose.pose.position.y = fields.x, fields.y
         (odom.pose.pose.orientation.x, odom.pose.pose.orientation.y,
-         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w) = q
+         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w) = fields.quaternion
+        tw = odom.twist.twist
+        tw.linear.x, tw.linear.y, tw.linear.z = (float(v) for v in linear)
+        tw.angular.x, tw.angular.y, tw.angular.z = (float(v) for v in angular)
         self.odom_pub.publish(odom)
 
 

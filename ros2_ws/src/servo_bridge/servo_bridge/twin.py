@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import math
 from typing import Any
 
+from gait_mechanics.interpolation import cubic_hermite
 import numpy as np
 
 __all__ = ['REVISION_WINDOW', 'DigitalTwin', 'JointMap', 'TwinError', 'TwinState']
@@ -217,15 +218,8 @@ class DigitalTwin:
         T = end - t0
         if T <= 0.0:
             return np.repeat(p1[:, None], t.size, axis=1), np.repeat(v1[:, None], t.size, 1)
-        s = ((t - t0) / T)[None, :]
-        h00 = 2 * s ** 3 - 3 * s ** 2 + 1
-        h10 = s ** 3 - 2 * s ** 2 + s
-        h01 = -2 * s ** 3 + 3 * s ** 2
-        h11 = s ** 3 - s ** 2
-        u = h00 * p0[:, None] + h10 * T * v0[:, None] + h01 * p1[:, None] + \
-            h11 * T * v1[:, None]
-        du = ((6 * s ** 2 - 6 * s) * p0[:, None] + (3 * s ** 2 - 4 * s + 1) * T * v0[:, None]
-              + (-6 * s ** 2 + 6 * s) * p1[:, None] + (3 * s ** 2 - 2 * s) * T * v1[:, None]) / T
+        u, du, _ = cubic_hermite(p0[:, None], v0[:, None], p1[:, None], v1[:, None], T,
+                                 (t - t0)[None, :])
         return u, du
 
     def _advance(self, end: float, p1: np.ndarray, v1: np.ndarray,

@@ -184,31 +184,6 @@ def kinematic_loop(model: Any, start: Sequence[float], hints: Sequence[Sequence[
     return fixed + legs
 
 
-_Q = np.array([  # quintic Hermite basis coefficients, rows: H0..H5, cols: tau^0..tau^5
-    [1, 0, 0, -10, 15, -6],
-    [0, 1, 0, -6, 8, -3],
-    [0, 0, 0.5, -1.5, 1.5, -0.5],
-    [0, 0, 0, 0.5, -1, 0.5],
-    [0, 0, 0, -4, 7, -3],
-    [0, 0, 0, 10, -15, 6],
-], dtype=float)
-
-
-def _basis(tau: np.ndarray, order: int) -> np.ndarray:
-    powers = np.stack([tau ** k for k in range(6)])  # (6, N)
-    if order == 0:
-        return _Q @ powers
-    d = np.zeros((6, 6))
-    for k in range(order, 6):
-        coef = 1.0
-        for j in range(order):
-            coef *= k - j
-        d[:, k] = _Q[:, k] * coef
-    shifted = np.stack([tau ** (k - order) if k >= order else np.zeros_like(tau)
-                        for k in range(6)])
-    return d @ shifted
-
-
 #: One loop: (start corner, direction hint per leg, lengths of all legs but the last two).
 LoopSpec = tuple[tuple[float, float], tuple[tuple[float, float], ...], tuple[float, ...]]
 

@@ -121,9 +121,10 @@ def test_so3_cycles_are_measured_and_composed_in_so3(tmp_path: Path) -> None:
 @pytest.mark.parametrize('lock_at', [LEAD + PERIOD, LEAD + PERIOD + 0.003])
 def test_so3_cycle_boundary_at_gimbal_lock(tmp_path: Path, lock_at: float) -> None:
     """
-    A sim_rr_pivot-like run whose orientation has beta = pi/2 at the boundary of cycles 1
-    and 2 (a steady body angular velocity, so the boundary pose lies between two odometry
-    samples 20 ms apart, 7 and 13 ms from the lock).
+    A sim_rr_pivot-like run with beta = pi/2 at the boundary of cycles 1 and 2.
+
+    A steady body angular velocity, so the boundary pose lies between two odometry samples
+    20 ms apart, 7 and 13 ms from the lock.
 
     The Euler angles' rates are singular there (alpha and gamma are not defined at the lock):
     interpolating the boundary pose in the coordinates gave cycle displacements off by up to

@@ -125,7 +125,7 @@ def matrix_to_quaternion(R: object) -> np.ndarray:
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
-# --- group operations ---------------------------------------------------------------------------
+# --- group operations -------------------------------------------------------------------------
 
 def group_of(group: LieGroup | str) -> LieGroup:
     """Return the fiber group given as a :class:`LieGroup` or by name ('SE(2)', ...)."""
@@ -250,7 +250,7 @@ def interpolate_pose(group: LieGroup | str, g0: object, xi0: object | None, g1: 
     return out
 
 
-# --- ROS pose fields ---------------------------------------------------------------------------
+# --- ROS pose fields --------------------------------------------------------------------------
 
 class PoseFields(NamedTuple):
     """A fiber pose as ROS carries it: position (x, y) and orientation (x, y, z, w)."""
@@ -284,11 +284,11 @@ def to_pose_fields(group: LieGroup | str, pose: object) -> PoseFields:
 def from_pose_fields(group: LieGroup | str, x: object, y: object,
                      quaternion: object) -> np.ndarray:
     """
-    Return the fiber coordinates of ROS pose fields, shape (..., dim) (inverse of
-    :func:`to_pose_fields`; angles in (-pi, pi]).
+    Return the fiber coordinates of ROS pose fields, shape (..., dim).
 
-    SE(2): (x, y, yaw); SO(2): (yaw,); SO(3): the (alpha, beta, gamma) of the rotation
-    (:meth:`LieGroup.coords`). The position is ignored for SO(2) and SO(3).
+    The inverse of :func:`to_pose_fields` (angles in (-pi, pi]). SE(2): (x, y, yaw);
+    SO(2): (yaw,); SO(3): the (alpha, beta, gamma) of the rotation (:meth:`LieGroup.coords`).
+    The position is ignored for SO(2) and SO(3).
     """
     grp = group_of(group)
     if grp is SO3:
@@ -332,4 +332,3 @@ def twist_from_body_velocity(group: LieGroup | str,
     else:
         ang[...] = xi
     return lin, ang
-

@@ -1,7 +1,9 @@
 """
-gait_mechanics.interpolation against closed forms: a cubic (quintic) through its own end
-states is reproduced exactly, the boundary conditions hold, and the cubic is scipy's
-CubicHermiteSpline (and the quintic scipy's BPoly.from_derivatives) on one interval.
+gait_mechanics.interpolation against closed forms.
+
+A cubic (quintic) through its own end states is reproduced exactly, the boundary conditions
+hold, and the cubic is scipy's CubicHermiteSpline (and the quintic scipy's
+BPoly.from_derivatives) on one interval.
 """
 
 from __future__ import annotations

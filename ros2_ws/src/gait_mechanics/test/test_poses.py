@@ -1,6 +1,8 @@
 """
-gait_mechanics.poses against independent truths: scipy's rotations, homogeneous matrices,
-complex numbers and the Hamilton product written out here.
+gait_mechanics.poses against independent truths.
+
+scipy's rotations, homogeneous matrices, complex numbers and the Hamilton product written
+out here.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ so3 = st.tuples(st.floats(-math.pi + 1e-6, math.pi - 1e-6), st.floats(-1.5, 1.5)
 
 
 def hamilton(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """The quaternion product a b, (x, y, z, w) order."""
+    """Return the quaternion product a b, (x, y, z, w) order."""
     ax, ay, az, aw = a
     bx, by, bz, bw = b
     return np.array([aw * bx + ax * bw + ay * bz - az * by,
@@ -52,7 +54,7 @@ def abg(rotation: Rotation) -> np.ndarray:
     return rotation.as_euler('ZYX')[::-1]
 
 
-# --- quaternions and yaw ------------------------------------------------------------------------
+# --- quaternions and yaw ----------------------------------------------------------------------
 
 @given(angle, angle)
 @settings(deadline=None)  # no timing limits on a loaded machine
@@ -106,7 +108,7 @@ def test_zero_quaternion_reads_as_the_identity_and_bad_shapes_are_errors() -> No
         matrix_to_quaternion(np.eye(2))
 
 
-# --- group products -------------------------------------------------------------------------------
+# --- group products ---------------------------------------------------------------------------
 
 @given(se2, se2)
 @settings(deadline=None)  # no timing limits on a loaded machine
@@ -166,7 +168,7 @@ def test_relative_path_and_compose_all_unwrap_angles() -> None:
     assert compose_all(SO3, [(1.2, 0.0, 0.0)] * 4) == pytest.approx([4.8, 0.0, 0.0])
 
 
-# --- the pose between two samples ---------------------------------------------------------------
+# --- the pose between two samples -------------------------------------------------------------
 
 @pytest.mark.parametrize('group, g0, xi', [
     (SE2, (1.0, -2.0, 0.7), (0.8, 0.3, 1.1)),
@@ -211,7 +213,7 @@ def test_interpolate_pose_matches_a_varying_rotation_to_fourth_order() -> None:
     assert errors[0] / errors[1] > 12.0                # fourth order in T (16 in the limit)
 
 
-# --- ROS pose fields ------------------------------------------------------------------------------
+# --- ROS pose fields --------------------------------------------------------------------------
 
 @given(se2)
 @settings(deadline=None)  # no timing limits on a loaded machine

@@ -18,8 +18,8 @@ time (``p0`` of shape (n,), ``t`` a float) or at many times (``p0[:, None]``,
 The cubic is the piecewise cubic Hermite interpolant of :class:`scipy.interpolate.
 CubicHermiteSpline` on one interval (the tests check the two against each other). It is
 written out instead of built with scipy because the executor evaluates one segment per
-control tick: constructing a ``CubicHermiteSpline`` (and its derivatives) per tick costs tens
-of microseconds, evaluating the polynomial below a few.
+control tick: constructing a ``CubicHermiteSpline`` and evaluating it and its two derivatives
+costs about ten times as much as the polynomial below (8 joints: 150 versus 17 us of CPU).
 """
 
 from __future__ import annotations

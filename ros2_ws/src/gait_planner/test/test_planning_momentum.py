@@ -110,7 +110,7 @@ def test_second_plan_predicts_the_full_dynamics_from_the_measured_momentum(
     full = FullRun(model, config.system)
     q_start = np.zeros(len(names))
     plan1 = PLANNER.plan(P.PlanRequest(robot=robot, gait=first, cycles=2, period=2.0),
-                        current_joints=dict(zip(names, q_start, strict=True)))
+                         current_joints=dict(zip(names, q_start, strict=True)))
     # The first plan ends with the joints at rest and the body gliding on, and says so.
     assert 'keeps gliding' in plan1.message and 'to rest;' not in plan1.message
     g1 = full.run(_shape_path(plan1, q_start, gain, offset), plan1.duration,
@@ -185,9 +185,9 @@ def test_a_body_moving_without_momentum_is_reported_as_a_model_violation() -> No
     joints = dict.fromkeys(names, 0.0)
     request = P.PlanRequest(robot='sim_floating_snake', gait='phi1', cycles=1)
     still = PLANNER.plan(request, current_joints=joints,
-                        motion=P.MeasuredMotion(twist=(0.0,) * 6))
+                         motion=P.MeasuredMotion(twist=(0.0,) * 6))
     moving = PLANNER.plan(request, current_joints=joints,
-                         motion=P.MeasuredMotion(twist=(0.2, 0.0, 0.0, 0.0, 0.0, 0.1)))
+                          motion=P.MeasuredMotion(twist=(0.2, 0.0, 0.0, 0.0, 0.0, 0.1)))
     assert 'model violated' not in still.message and 'momentum' not in still.message
     assert 'model violated: the body moves at [0.2, 0, 0.1]' in moving.message
     assert moving.initial_momentum == () and moving.net_displacement == still.net_displacement
@@ -204,12 +204,12 @@ def test_without_odometry_the_plan_says_it_assumes_zero_momentum() -> None:
     request = P.PlanRequest(robot='sim_vi_snakeboard', gait='KD_phi1', cycles=1)
     joints = {'joint1': 0.0, 'joint2': 0.0}
     plan = PLANNER.plan(request, current_joints=joints,
-                       motion=P.MeasuredMotion(missing='no /odom received'))
+                        motion=P.MeasuredMotion(missing='no /odom received'))
     assert 'no /odom received: the initial momentum is assumed zero' in plan.message
     assert plan.initial_momentum == (0.0,)
     # At rest (a zero twist) the measured momentum is zero and the prediction the same.
     rest = PLANNER.plan(request, current_joints=joints,
-                       motion=P.MeasuredMotion(twist=(0.0,) * 6))
+                        motion=P.MeasuredMotion(twist=(0.0,) * 6))
     assert rest.initial_momentum == (0.0,)
     np.testing.assert_allclose(rest.net_displacement, plan.net_displacement, atol=1e-12)
 
@@ -218,8 +218,8 @@ def test_without_odometry_the_plan_says_it_assumes_zero_momentum() -> None:
 def test_a_malformed_twist_is_a_plan_error(bad: tuple[float, ...]) -> None:
     with pytest.raises(P.PlanError, match='six finite numbers'):
         PLANNER.plan(P.PlanRequest(robot='sim_vi_snakeboard', gait='KD_phi1'),
-                    current_joints={'joint1': 0.0, 'joint2': 0.0},
-                    motion=P.MeasuredMotion(twist=bad))
+                     current_joints={'joint1': 0.0, 'joint2': 0.0},
+                     motion=P.MeasuredMotion(twist=bad))
 
 
 def test_body_velocity_from_twist_picks_the_group_components() -> None:

@@ -34,7 +34,8 @@ __all__ = [
 CODE_VERSION = 'gait_planner-mechanics-1'
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
-_DERIVATION_SOURCES = ('description.py', 'lie.py', 'codegen.py', 'cache.py')
+_DERIVATION_SOURCES = ('description.py', 'lie.py', 'codegen.py', 'cache.py',
+                       'numeric_route.py')
 _digest_memo: dict[str, str] = {}
 
 
@@ -70,10 +71,13 @@ def catalog_key(system_id: str, module_source: Path) -> str:
     return h.hexdigest()
 
 
-def description_key(fingerprint: str) -> str:
-    """Return the cache key of a description from its srepr fingerprint."""
+def description_key(fingerprint: str, route: str = 'auto') -> str:
+    """Return the cache key of a description from its srepr fingerprint and route."""
     h = hashlib.sha256()
-    for part in (CODE_VERSION, source_digest(), 'description', fingerprint):
+    parts = (CODE_VERSION, source_digest(), 'description', fingerprint)
+    if route != 'auto':  # the 'auto' key is the one of earlier versions
+        parts += ('route', route)
+    for part in parts:
         h.update(part.encode())
         h.update(b'\x00')
     return h.hexdigest()

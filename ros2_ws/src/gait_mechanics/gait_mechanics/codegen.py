@@ -74,6 +74,8 @@ def evaluator_exprs(model: ReducedModel) -> dict[str, tuple[list[sp.Expr], tuple
         H, _ = model.height_num()
         out['height_parts'] = ([den, norm2, *list(H)], (2 + H.rows * H.cols,))
     out['mass_matrix'] = (list(model.mass_matrix), model.mass_matrix.shape)
+    if model.metric_num is not None:
+        out['metric_parts'] = ([den, norm2, *list(model.metric_num)], (2 + m * m,))
     if model.omega_xi.rows:
         out['omega_xi'] = (list(model.omega_xi), model.omega_xi.shape)
         out['omega_r'] = (list(model.omega_r), model.omega_r.shape)
@@ -125,7 +127,7 @@ def _function_source(name: str, exprs: list[sp.Expr], dims: tuple[int, ...],
 
 
 #: Evaluators returning [den, norm2, *(num / den**power)], by name.
-RATIONAL_POWERS = {'A_parts': 1, 'height_parts': 2, 'Gamma_parts': 1}
+RATIONAL_POWERS = {'A_parts': 1, 'height_parts': 2, 'Gamma_parts': 1, 'metric_parts': 1}
 
 
 def generate_source(model: ReducedModel, *, key: str, meta: dict[str, Any]) -> str:

@@ -47,6 +47,7 @@ __all__ = [
     'CODE_VERSION',
     'GROUP_NAMES',
     'Body',
+    'DragLink',
     'Parameter',
     'SystemDescription',
     'Wheel',
@@ -202,6 +203,47 @@ class Wheel:
 
 
 @dataclass(frozen=True)
+class DragLink:
+    """
+    A slender link of a viscous (low-Reynolds-number) system, after resistive force theory.
+
+    Drag per unit length is ``c`` along the link and ``drag_ratio * c`` across it; a link of
+    length l then resists a velocity (u along, v across, omega) of its centre, in its own
+    frame, with the force and torque ``-diag(c l, drag_ratio c l, drag_ratio c l^3/12)
+    (u, v, omega)`` (the torque about the centre integrates the lateral drag of
+    ``omega * s`` over s in [-l/2, l/2]).
+
+    :param name: label.
+    :param length: link length (expression).
+    :param position: planar position of the link centre in the fiber frame at g = e.
+    :param orientation: angle of the link's axis relative to the fiber frame's x axis.
+    :param c: longitudinal drag coefficient per unit length (expression).
+    :param drag_ratio: lateral over longitudinal drag coefficient (expression).
+    """
+
+    name: str
+    length: Any
+    position: tuple[Any, ...]
+    orientation: Any
+    c: Any = 1
+    drag_ratio: Any = 2
+
+    def __post_init__(self) -> None:
+        for attr in ('length', 'orientation', 'c', 'drag_ratio'):
+            object.__setattr__(self, attr, _expr(getattr(self, attr),
+                                                 f'drag link {self.name} {attr}'))
+        pos = tuple(_expr(p, f'drag link {self.name} position') for p in self.position)
+        if len(pos) != 2:
+            raise ModelError(f'drag link {self.name} position must have 2 components, got '
+                             f'{self.position!r}.')
+        object.__setattr__(self, 'position', pos)
+
+    def expressions(self) -> tuple[sp.Basic, ...]:
+        """Return every sympy expression of the link."""
+        return (self.length, *self.position, self.orientation, self.c, self.drag_ratio)
+
+
+@dataclass(frozen=True)
 class SystemDescription:
     """
     A mechanical system on a trivial principal bundle Q = G x M (Chapter 3).
@@ -218,6 +260,9 @@ class SystemDescription:
     :param parameter_sets: named parameter overrides (set name -> parameter -> value).
     :param momentum_scaling: normalisation of Omega (module docstring).
     :param notes: conventions chosen, errata followed.
+    :param drag: the slender links of a viscous (drag-dominated, inertia-free) system; when
+        given, the total drag force and torque vanish at every instant instead of the
+        momentum (planar fibers, no wheels; bodies are then optional and do not enter A).
     """
 
     id: str
@@ -232,6 +277,7 @@ class SystemDescription:
     parameter_sets: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
     momentum_scaling: Any = None
     notes: str = ''
+    drag: tuple[DragLink, ...] = ()
 
     def __post_init__(self) -> None:
         if self.group not in GROUP_NAMES:
@@ -241,6 +287,7 @@ class SystemDescription:
         object.__setattr__(self, 'parameters', tuple(self.parameters))
         object.__setattr__(self, 'bodies', tuple(self.bodies))
         object.__setattr__(self, 'wheels', tuple(self.wheels))
+        object.__setattr__(self, 'drag', tuple(self.drag))
         if not self.base:
             raise ModelError(f'system {self.id}: base must have at least one variable.')
         for s in self.base:
@@ -251,8 +298,12 @@ class SystemDescription:
         if len(set(names)) != len(names):
             raise ModelError(f'system {self.id}: base and parameter names must be unique, got '
                              f'{names!r}.')
-        if not self.bodies:
+        if not self.bodies and not self.drag:
             raise ModelError(f'system {self.id}: at least one body is needed.')
+        if self.drag and (self.group == 'SO(3)' or self.wheels):
+            raise ModelError(f'system {self.id}: a viscous system (drag links) needs a planar '
+                             f'fiber and no wheels, got {self.group} with '
+                             f'{len(self.wheels)} wheels.')
         spatial = self.group == 'SO(3)'
         for body in self.bodies:
             if body.spatial != spatial:
@@ -294,6 +345,11 @@ class SystemDescription:
         return tuple(s.name for s in self.base)
 
     @property
+    def viscous(self) -> bool:
+        """Return True for a drag-dominated system (drag links given)."""
+        return bool(self.drag)
+
+    @property
     def parameter_names(self) -> tuple[str, ...]:
         """Return the names of the parameters, in order."""
         return tuple(p.name for p in self.parameters)
@@ -305,6 +361,8 @@ class SystemDescription:
             out.extend(body.expressions())
         for wheel in self.wheels:
             out.extend(wheel.expressions())
+        for link in self.drag:
+            out.extend(link.expressions())
         scaling = self.momentum_scaling
         if isinstance(scaling, tuple):
             out.extend(scaling)
@@ -341,6 +399,9 @@ class SystemDescription:
         for wheel in self.wheels:
             parts.append('wheel:' + wheel.name)
             parts.extend(sp.srepr(e) for e in wheel.expressions())
+        for link in self.drag:
+            parts.append('drag:' + link.name)
+            parts.extend(sp.srepr(e) for e in link.expressions())
         scaling = self.momentum_scaling
         kind = 'tuple' if isinstance(scaling, tuple) else type(scaling).__name__
         parts.append('scaling:' + kind)

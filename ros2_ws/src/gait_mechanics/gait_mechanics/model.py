@@ -48,8 +48,9 @@ class CompiledModel:
     Numeric evaluators of one system for one set of parameter values (numpy only).
 
     ``system_type`` is one of 'purely_mechanical', 'principally_kinematic', 'mixed',
-    'purely_dynamic' (Table 4.1).  The reduced equations are
-    ``xi = -A r_dot + Gamma_bar rho`` and ``rho_dot = r_dot^T Sigma r_dot`` (eqs. 5.7-5.9).
+    'purely_dynamic' (Table 4.1) or 'viscous' (drag-dominated: xi = -A r_dot, no momentum).
+    The reduced equations are ``xi = -A r_dot + Gamma_bar rho`` and
+    ``rho_dot = r_dot^T Sigma r_dot`` (eqs. 5.7-5.9).
     """
 
     system_id: str
@@ -177,6 +178,17 @@ class CompiledModel:
         npairs = self.m * (self.m - 1) // 2
         out = self._rational('height_parts', (self.l, npairs), r, on_singular, tol)
         return out[:, 0] if self.m == 2 else out
+
+    def metric(self, r: object, *, on_singular: str = 'raise',
+               tol: float = _DEFAULT_TOL) -> np.ndarray | None:
+        """
+        Return the dissipation metric M(r) of a viscous system, (m, m, ...), or None.
+
+        The power dissipated along ``xi = -A r_dot`` is ``r_dot^T M(r) r_dot``.
+        """
+        if not self._has('metric_parts'):
+            return None
+        return self._rational('metric_parts', (self.m, self.m), r, on_singular, tol)
 
     def Gamma(self, r: object, *, on_singular: str = 'raise',
               tol: float = _DEFAULT_TOL) -> np.ndarray | None:
@@ -313,7 +325,7 @@ def _meta(model: Any) -> dict[str, Any]:
         'system_type': model.system_type, 'l': model.l, 'm': model.m, 'k': model.k,
         'has_momentum': model.has_momentum, 'f_method': model.f_method,
         'f_exact_at_defaults': model.f_exact,
-        'notes': list(model.notes), 'description_notes': desc.notes,
+        'notes': list(model.notes), 'description_notes': desc.notes, 'route': 'symbolic',
     }
 
 
@@ -323,16 +335,21 @@ def _cache_error(path: Path, err: OSError) -> ModelError:
                       'GAIT_PLANNER_CACHE to a writable directory.')
 
 
-def _build(desc: Any, key: str, path: Path) -> types.ModuleType:
-    from gait_mechanics.codegen import generate_source
-    from gait_mechanics.reduction import reduce
+def _build(desc: Any, key: str, path: Path, route: str = 'auto') -> types.ModuleType:
+    from gait_mechanics.numeric_route import choose_route, generate_numeric_source
 
     try:  # before the derivation: an unusable cache directory fails at once
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise _cache_error(path, err) from err
-    reduced = reduce(desc)
-    source = generate_source(reduced, key=key, meta=_meta(reduced))
+    if choose_route(desc, route) == 'numeric':
+        source, _ = generate_numeric_source(desc, key=key)
+    else:
+        from gait_mechanics.codegen import generate_source
+        from gait_mechanics.reduction import reduce
+
+        reduced = reduce(desc)
+        source = generate_source(reduced, key=key, meta=_meta(reduced))
     try:
         cache.store_entry(path, source)
     except OSError as err:
@@ -500,19 +517,25 @@ def _compiled_module(system_id: str, cache_dir: str | Path | None) -> types.Modu
 
 def compile_description(description: Any, params: Mapping[str, float] | None = None,
                         parameter_set: str | None = None, *,
-                        cache_dir: str | Path | None = None) -> CompiledModel:
+                        cache_dir: str | Path | None = None,
+                        route: str = 'auto') -> CompiledModel:
     """
     Return the compiled model of any :class:`~gait_mechanics.description.SystemDescription`.
 
-    The cache key is the description's srepr fingerprint (plus the code version).
+    The cache key is the description's srepr fingerprint (plus the code version and the
+    route).
+
+    :param route: 'symbolic', 'numeric' or 'auto'
+        (:func:`gait_mechanics.numeric_route.choose_route`).
     """
     directory = _resolve_dir(cache_dir)
-    key = cache.description_key(description.fingerprint())
+    key = cache.description_key(description.fingerprint(), route)
     mem_key = (str(directory), key)
     module = _MEMORY.get(mem_key)
     if module is None:
-        path = cache.entry_path(directory, f'desc-{description.id}', key)
-        module = cache.load_entry(path, key) or _build(description, key, path)
+        suffix = '' if route == 'auto' else f'-{route}'
+        path = cache.entry_path(directory, f'desc-{description.id}{suffix}', key)
+        module = cache.load_entry(path, key) or _build(description, key, path, route)
         _MEMORY[mem_key] = module
     return _instantiate(module, params, parameter_set)
 

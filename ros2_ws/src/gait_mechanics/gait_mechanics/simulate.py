@@ -357,6 +357,9 @@ def simulate(model: Any, gait: Gait, cycles: int = 1, method: str = 'reduced',
         raise GaitError(f"method must be 'reduced' or 'full', got {method!r}.")
     if period is not None:
         gait = gait.with_(period=check_period(period))
+    if method == 'full' and model.system_type == 'viscous':
+        raise GaitError(f"{model.system_id} is viscous (inertia-free): it has no full "
+                        "Lagrangian dynamics; use method='reduced'.")
     if gait.base_dim != int(model.m):
         raise GaitError(f'gait {gait.name!r} has {gait.base_dim} base variables but '
                         f'{model.system_id} has {model.m} ({", ".join(model.base_coordinates)}).')

@@ -89,7 +89,7 @@ def test_fingerprint_depends_on_content_only() -> None:
 
 
 def test_catalog_registry() -> None:
-    assert SYSTEM_IDS[0] == 'floating_snake' and len(SYSTEM_IDS) == 8
+    assert SYSTEM_IDS[0] == 'floating_snake' and len(SYSTEM_IDS) == 9
     with pytest.raises(ModelError, match="unknown system 'x'; known systems: floating_snake"):
         get_description('x')
     with pytest.raises(ModelError, match='four_link_snake'):

@@ -72,6 +72,7 @@ EXPECTED_TYPES = {
     'snakeboard': ('mixed', 'SE(2)', 3, 2, 2),
     'vi_snakeboard': ('mixed', 'SE(2)', 3, 2, 2),
     'four_link_snake': ('purely_mechanical', 'SE(2)', 3, 3, 0),
+    'purcell_swimmer': ('viscous', 'SE(2)', 3, 2, 0),
 }
 
 

@@ -27,7 +27,8 @@ def _spec(sid: str, name: str) -> Any:
     return next(s for s in library_gaits(sid) if s.name == name)
 
 
-@pytest.mark.parametrize(('sid', 'name'), LIBRARY)
+@pytest.mark.parametrize(('sid', 'name'), [(s, n) for s, n in LIBRARY
+                                           if get_description(s).bodies])
 def test_reduced_and_full_agree_over_three_cycles(model_of: Callable[..., Any], sid: str,
                                                   name: str) -> None:
     spec = _spec(sid, name)

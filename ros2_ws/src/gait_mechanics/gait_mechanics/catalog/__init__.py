@@ -19,8 +19,8 @@ if TYPE_CHECKING:  # the description module imports sympy; keep the registry lig
 
 __all__ = ['SYSTEM_IDS', 'available_system_ids', 'get_description', 'module_path']
 
-#: Catalog ids in the dissertation's order (sections 7.1.1, 7.1.2, 7.1.3, 7.2.1, 7.3, 7.4.1,
-#: 7.4.2 and 9.1).
+#: Catalog ids: the dissertation's systems in its order (sections 7.1.1, 7.1.2, 7.1.3, 7.2.1,
+#: 7.3, 7.4.1, 7.4.2 and 9.1), then the low-Reynolds-number swimmer.
 SYSTEM_IDS: tuple[str, ...] = (
     'floating_snake',
     'rr_pivot',
@@ -30,6 +30,7 @@ SYSTEM_IDS: tuple[str, ...] = (
     'snakeboard',
     'vi_snakeboard',
     'four_link_snake',
+    'purcell_swimmer',
 )
 
 

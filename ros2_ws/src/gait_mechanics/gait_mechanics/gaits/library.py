@@ -219,6 +219,35 @@ def _trikke() -> list[GaitSpec]:
     ]
 
 
+def _purcell_swimmer() -> list[GaitSpec]:
+    sid = 'purcell_swimmer'
+    q = PI / 4
+    return [
+        GaitSpec(sid, 'circle', 'circle of radius pi/4 about the straight shape, '
+                 'counter-clockwise',
+                 Claim('x', 0, ('theta',), 0.0,
+                       text='a loop about the straight shape swims, without turning'),
+                 'Purcell (1977); Hatton and Choset (2013)', True, (),
+                 _expr('circle', ('pi/4*cos(t)', 'pi/4*sin(t)'),
+                       'alpha = pi/4 (cos t, sin t)')),
+        GaitSpec(sid, 'square', "Purcell's square stroke: one joint at a time",
+                 Claim('x', 0, ('theta',), 0.0,
+                       text="Purcell's stroke: the swimmer advances without turning"),
+                 'Purcell (1977), Fig. 8', True, (),
+                 _poly('square', [(-q, -q), (q, -q), (q, q), (-q, q)],
+                       'square of half width pi/4 about the straight shape, counter-clockwise, '
+                       'one joint moving at a time')),
+        GaitSpec(sid, 'reciprocal', 'reciprocal stroke: a segment traced forwards and back',
+                 Claim('x', 0, gait_class='kinematic',
+                       text='scallop theorem: a reciprocal stroke gives no net motion'),
+                 'Purcell (1977), the scallop theorem', True, (),
+                 _expr('reciprocal', ('pi/4*sin(t)', 'pi/8*sin(t)'),
+                       'alpha = (pi/4, pi/8) sin t'),
+                 expected='no net motion (the scallop theorem): the claimed direction does '
+                          'not move, by design'),
+    ]
+
+
 def library_systems() -> tuple[str, ...]:
     """Return the ids of the systems that have library gaits."""
     return tuple(_BUILDERS)
@@ -238,6 +267,7 @@ _BUILDERS: dict[str, Any] = {
     'snakeboard': lambda: _mixed('snakeboard'),
     'vi_snakeboard': lambda: _mixed('vi_snakeboard'),
     'four_link_snake': lambda: _mixed('four_link_snake'),
+    'purcell_swimmer': _purcell_swimmer,
 }
 _CACHE: dict[str, tuple[GaitSpec, ...]] = {}
 

@@ -34,7 +34,7 @@ import sympy as sp
 from gait_mechanics.description import SystemDescription
 from gait_mechanics.errors import ModelError
 from gait_mechanics.reduction.kinematics import (
-    constraint_rows, fiber_dim, reduced_mass_matrix, tidy)
+    constraint_rows, fiber_dim, reduced_mass_matrix, resistance_matrix, tidy)
 
 
 def _expand(expr: sp.Expr) -> sp.Expr:
@@ -46,7 +46,7 @@ __all__ = ['SYSTEM_TYPES', 'ReducedModel', 'base_pairs', 'reduce']
 
 #: The system types of Table 4.1, in the suite's spelling.
 SYSTEM_TYPES: tuple[str, ...] = (
-    'purely_mechanical', 'principally_kinematic', 'mixed', 'purely_dynamic')
+    'purely_mechanical', 'principally_kinematic', 'mixed', 'purely_dynamic', 'viscous')
 
 
 def base_pairs(m: int) -> tuple[tuple[int, int], ...]:
@@ -103,17 +103,25 @@ class ReducedModel:
     momentum_residual: sp.Matrix | None = None
     Sigma: sp.Matrix | None = None
     Gamma_bar: sp.Matrix | None = None
+    #: Viscous systems: ``metric_num / A_den`` is the dissipation metric M(r) (m, m),
+    #: ``power = r_dot^T M r_dot`` along xi = -A r_dot.
+    metric_num: sp.Matrix | None = None
     notes: tuple[str, ...] = field(default_factory=tuple)
 
     @property
     def has_momentum(self) -> bool:
         """Return True when there is a nonholonomic momentum (l - k > 0, not mechanical)."""
-        return self.l - self.k > 0 and self.system_type != 'purely_mechanical'
+        return self.l - self.k > 0 and self.system_type not in ('purely_mechanical', 'viscous')
 
     @property
     def A(self) -> sp.Matrix:
         """Return the local (mixed) connection, shape (l, m) (eqs. 4.7, 4.9, 4.11)."""
         return self.A_num / self.A_den
+
+    @property
+    def metric(self) -> sp.Matrix | None:
+        """Return the dissipation metric M(r) of a viscous system (m, m), or None."""
+        return None if self.metric_num is None else self.metric_num / self.A_den
 
     @property
     def Gamma(self) -> sp.Matrix | None:
@@ -224,6 +232,8 @@ def reduce(description: SystemDescription) -> ReducedModel:
     lfib, m = fiber_dim(desc.group), len(desc.base)
     params = tuple(p.symbol for p in desc.parameters)
     symbols = desc.base + params
+    if desc.viscous:
+        return _reduce_viscous(desc, lfib, m, params)
     M = reduced_mass_matrix(desc)
     I, IA, mm = M[:lfib, :lfib], M[:lfib, lfib:], M[lfib:, lfib:]  # noqa: E741
     w_xi, w_r = constraint_rows(desc)
@@ -289,3 +299,31 @@ def reduce(description: SystemDescription) -> ReducedModel:
         return model
     sig_rr_c, sig_rp_c, sig_pp_c = momentum_equation(model)
     return scaled_momentum(model, sig_rr_c, sig_rp_c, sig_pp_c)
+
+
+def _reduce_viscous(desc: SystemDescription, lfib: int, m: int,
+                    params: tuple[sp.Symbol, ...]) -> ReducedModel:
+    """
+    Reduce a drag-dominated system: the total drag force and torque vanish.
+
+    With the resistance matrix ``D~ = [[I_d, IA_d], [IA_d^T, m_d]]`` (:func:`resistance_matrix`)
+    the balance is ``I_d xi + IA_d r_dot = 0``, so ``xi = -A r_dot`` with ``A = I_d^-1 IA_d``
+    (the form of eq. 4.11 with drag in place of inertia, and no momentum); the dissipation
+    metric is the Schur complement ``M = m_d - IA_d^T I_d^-1 IA_d``.
+    """
+    D = resistance_matrix(desc)
+    I, IA, mm = D[:lfib, :lfib], D[:lfib, lfib:], D[lfib:, lfib:]  # noqa: E741
+    if _generic_rank(I, desc.base + params) < lfib:
+        raise ModelError(f'system {desc.id}: the drag links do not resist every fiber motion '
+                         '(the force-torque balance is singular at every shape).')
+    den = tidy(I.det(method='berkowitz'))
+    adj = I.adjugate(method='berkowitz')
+    num = (adj * IA).applyfunc(_expand)
+    metric_num = (mm * den - IA.T * num).applyfunc(_expand)
+    w_xi, w_r = sp.zeros(0, lfib), sp.zeros(0, m)
+    return ReducedModel(
+        description=desc, system_type='viscous', l=lfib, m=m, k=0, base=desc.base,
+        parameters=params, mass_matrix=D, I=I, IA=IA, m_matrix=mm, omega_xi=w_xi,
+        omega_r=w_r, A_num=num, A_den=den, singular_matrix=I, metric_num=metric_num,
+        notes=('viscous: total drag force and torque vanish, xi = -A r_dot (resistive force '
+               'theory); mass_matrix is the resistance matrix',))

@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import sympy as sp
 
-from gait_mechanics.description import Body, SystemDescription, Wheel
+from gait_mechanics.description import Body, DragLink, SystemDescription, Wheel
 from gait_mechanics.errors import ModelError
 import contextlib
 
-__all__ = ['body_jacobians', 'constraint_rows', 'fiber_dim', 'reduced_mass_matrix', 'tidy']
+__all__ = ['body_jacobians', 'constraint_rows', 'fiber_dim', 'reduced_mass_matrix',
+           'resistance_matrix', 'tidy']
 
 _FIBER_DIM = {'SE(2)': 3, 'SO(2)': 1, 'SO(3)': 3}
 
@@ -83,11 +84,12 @@ def body_jacobians(desc: SystemDescription, body: Body) -> tuple[sp.Matrix, sp.M
     return Jv, Jw
 
 
-def reduced_mass_matrix(desc: SystemDescription) -> sp.Matrix:
+def reduced_mass_matrix(desc: SystemDescription, *, trig: bool = True) -> sp.Matrix:
     """
     Return the reduced mass matrix ``M~ = [[I, IA], [IA^T, m]]`` (eq. 3.18), (l+m) square.
 
-    The entries are tidied (expanded, trigsimp'd when small) but not ``simplify``'d.
+    The entries are tidied (expanded, trigsimp'd when small and ``trig``) but not
+    ``simplify``'d.
     """
     n = fiber_dim(desc.group) + len(desc.base)
     M = sp.zeros(n, n)
@@ -98,7 +100,40 @@ def reduced_mass_matrix(desc: SystemDescription) -> sp.Matrix:
             M += Jw.T * sp.Matrix(body.inertia) * Jw
         else:
             M += body.inertia * (Jw.T * Jw)
-    return M.applyfunc(tidy)
+    return M.applyfunc(lambda e: tidy(e, trig=trig))
+
+
+def link_jacobian(desc: SystemDescription, link: DragLink) -> sp.Matrix:
+    """
+    Return the 3 x (l + m) Jacobian of a drag link's body velocity (u, v, omega) at g = e.
+
+    (u, v) is its centre's velocity along and across the link (in the link's own frame),
+    omega its angular velocity.
+    """
+    J = _planar_point_jacobian(desc.group, link.position, desc.base)
+    c, s = sp.cos(link.orientation), sp.sin(link.orientation)
+    lfib = fiber_dim(desc.group)
+    Jw = sp.Matrix([[0] * (lfib - 1) + [1] + [sp.diff(link.orientation, r) for r in desc.base]])
+    return sp.Matrix.vstack(sp.Matrix([[c, s], [-s, c]]) * J, Jw)
+
+
+def resistance_matrix(desc: SystemDescription) -> sp.Matrix:
+    """
+    Return the viscous analogue of eq. 3.18: ``D~ = sum_i J_i^T D_i J_i``, (l+m) square.
+
+    ``D_i = diag(c l, drag_ratio c l, drag_ratio c l^3/12)`` is link i's resistance in its own
+    frame (resistive force theory, :class:`~gait_mechanics.description.DragLink`), so that the
+    drag force and torque on the whole system, in the fiber frame about its origin, are
+    ``-[I_d IA_d] [xi; r_dot]`` and the dissipated power is ``[xi; r_dot]^T D~ [xi; r_dot]``.
+    """
+    n = fiber_dim(desc.group) + len(desc.base)
+    D = sp.zeros(n, n)
+    for link in desc.drag:
+        J = link_jacobian(desc, link)
+        L, c, k = link.length, link.c, link.drag_ratio
+        Di = sp.diag(c * L, k * c * L, k * c * L ** 3 / 12)
+        D += J.T * Di * J
+    return D.applyfunc(lambda e: tidy(e, trig=False))
 
 
 def _wheel_row(desc: SystemDescription, wheel: Wheel) -> sp.Matrix:

@@ -16,7 +16,7 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
-    package_data={PACKAGE: ['py.typed']},
+    package_data={PACKAGE: ['py.typed', 'examples/*.yaml']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
@@ -27,6 +27,7 @@ setup(
         'scipy>=1.11.4',
         'sympy>=1.12.1',
         'matplotlib>=3.8.4',
+        'PyYAML>=6.0.1',
     ],
     extras_require={'test': ['pytest>=8', 'hypothesis>=6.100']},
     zip_safe=False,

@@ -67,7 +67,8 @@ def parse_params(items: list[str] | None) -> dict[str, float]:
 
 def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     """Add SYSTEM, --param and --parameter-set."""
-    parser.add_argument('system', metavar='SYSTEM', help='catalog system id')
+    parser.add_argument('system', metavar='SYSTEM',
+                        help='system id (built-in or on GAIT_SYSTEM_PATH) or description file')
     parser.add_argument('--param', action='append', metavar='NAME=VALUE',
                         help='override a model parameter (repeatable)')
     parser.add_argument('--parameter-set', default=None, metavar='SET',
@@ -88,10 +89,10 @@ def add_gait_arguments(parser: argparse.ArgumentParser, *, positional: bool) -> 
 
 def load(args: argparse.Namespace) -> Any:
     """Return the CompiledModel for the parsed arguments."""
-    from gait_mechanics.model import load_model
+    from gait_mechanics.registry import load_system
 
     params = parse_params(getattr(args, 'param', None))
-    return load_model(args.system, params or None, getattr(args, 'parameter_set', None))
+    return load_system(args.system, params or None, getattr(args, 'parameter_set', None))
 
 
 def resolve_gait(args: argparse.Namespace, model: Any) -> Any:

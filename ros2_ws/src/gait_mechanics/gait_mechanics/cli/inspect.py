@@ -3,7 +3,9 @@
 
 Print the reduced equations of a system at one shape: type, fiber, A (eqs. 4.7-4.11),
 Gamma_bar and Sigma (eqs. 5.8-5.9), the integrating factor f (eq. 5.7) and the height
-functions (eq. 6.6; all pairs for m = 3).  At a singular shape ``singular`` is true and the
+functions (eq. 6.6; all pairs for m = 3); with ``--metric`` also the dissipation metric M(r)
+of a viscous system (power = r_dot^T M r_dot).  SYSTEM is an id (built-in or on
+GAIT_SYSTEM_PATH) or a description file.  At a singular shape ``singular`` is true and the
 matrices are null.  Bad input exits with code 2 and a one-line message.
 """
 
@@ -17,7 +19,6 @@ from typing import Any
 
 import numpy as np
 
-from gait_mechanics.catalog import SYSTEM_IDS
 from gait_mechanics.errors import ModelError
 
 __all__ = ['inspect_record', 'parse_at', 'parse_params', 'register']
@@ -72,15 +73,17 @@ def _lst(value: np.ndarray | None) -> Any:
 
 
 def inspect_record(system: str, at: list[float], params: dict[str, float] | None = None,
-                   parameter_set: str | None = None) -> dict[str, Any]:
+                   parameter_set: str | None = None, *, metric: bool = False
+                   ) -> dict[str, Any]:
     """
     Return the ``inspect --json`` object of ``system`` at shape ``at``.
 
+    :param metric: add ``metric``, the dissipation metric M(r) (None unless viscous).
     :raises ModelError: unknown system or parameter, invalid value.
     """
-    from gait_mechanics.model import load_model
+    from gait_mechanics.registry import load_system
 
-    model = load_model(system, params, parameter_set)
+    model = load_system(system, params, parameter_set)
     r = np.asarray(at, dtype=float)
     singular = bool(model.is_singular(r))
     record: dict[str, Any] = {
@@ -95,6 +98,8 @@ def inspect_record(system: str, at: list[float], params: dict[str, float] | None
         'A': None, 'Gamma_bar': None, 'Sigma': None, 'integrating_factor': None,
         'height': None,
     }
+    if metric:
+        record['metric'] = None
     if singular:
         return record
     record['A'] = _lst(model.A(r))
@@ -103,6 +108,8 @@ def inspect_record(system: str, at: list[float], params: dict[str, float] | None
     f = model.integrating_factor(r)
     record['integrating_factor'] = None if f is None else float(f)
     record['height'] = _lst(model.height(r))
+    if metric:
+        record['metric'] = _lst(model.metric(r))
     return record
 
 
@@ -124,22 +131,20 @@ def _print_table(rec: dict[str, Any]) -> None:
     print(f'parameters   {params}')
     print(f'at           {at}')
     print(f'singular     {"yes" if rec["singular"] else "no"}')
-    for key in ('A', 'Gamma_bar', 'Sigma', 'integrating_factor', 'height'):
+    keys = ['A', 'Gamma_bar', 'Sigma', 'integrating_factor', 'height']
+    for key in keys + (['metric'] if 'metric' in rec else []):
         text = _fmt(rec[key]).replace('\n', '\n' + ' ' * 13)
         print(f'{key:12s} {text}')
 
 
 def _run(args: argparse.Namespace) -> int:
     try:
-        if args.system not in SYSTEM_IDS:
-            raise ModelError(f'unknown system {args.system!r}; known systems: '
-                             f'{", ".join(SYSTEM_IDS)}.')
         params = parse_params(args.param)
-        from gait_mechanics.model import load_model
+        from gait_mechanics.registry import load_system
 
-        model = load_model(args.system, params, args.parameter_set)
+        model = load_system(args.system, params, args.parameter_set)
         at = parse_at(args.at, model.m, model.base_coordinates)
-        rec = inspect_record(args.system, at, params, args.parameter_set)
+        rec = inspect_record(args.system, at, params, args.parameter_set, metric=args.metric)
     except ModelError as exc:
         print(f'error: {str(exc).splitlines()[0]}', file=sys.stderr)
         return 2
@@ -155,12 +160,15 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser('inspect', help='reduced equations of a system at a shape',
                                    description=__doc__,
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument('system', metavar='SYSTEM', help=f'one of {", ".join(SYSTEM_IDS)}')
+    parser.add_argument('system', metavar='SYSTEM',
+                        help='a system id (gaitplan systems) or a description file')
     parser.add_argument('--at', required=True, metavar='V1,V2[,V3]',
                         help='the shape (base variables, radians), comma-separated')
     parser.add_argument('--param', action='append', metavar='NAME=VALUE',
                         help='override a parameter (repeatable)')
     parser.add_argument('--parameter-set', metavar='NAME', default=None,
                         help='a named parameter set (e.g. ch8_robot)')
+    parser.add_argument('--metric', action='store_true',
+                        help='also print the dissipation metric M(r) (viscous systems)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     parser.set_defaults(func=_run)

@@ -82,7 +82,8 @@ def expression_gait(system_id: str, expressions: Sequence[str], *, name: str = '
     ``params``/``parameter_set``), ``t``, ``pi``, ``e`` and the whitelisted functions of
     :mod:`gait_mechanics.expr`.
 
-    :param system_id: a catalog id.
+    :param system_id: a system id or a description file
+        (:func:`gait_mechanics.registry.resolve_system`).
     :param expressions: one expression per base variable, in base-variable order.
     :param name: the gait's name.
     :param params: parameter overrides.
@@ -96,11 +97,11 @@ def expression_gait(system_id: str, expressions: Sequence[str], *, name: str = '
     :raises GaitError: wrong number of expressions, a parse error (with a caret), a non-finite
         value, or a curve that does not close (with the gap).
     """
-    from gait_mechanics.catalog import get_description
     from gait_mechanics.errors import ModelError
+    from gait_mechanics.registry import load_system_description
 
     try:
-        desc = get_description(system_id)
+        desc = load_system_description(system_id)
         values = desc.resolve_parameters(params, parameter_set)
     except ModelError as exc:
         raise GaitError(str(exc)) from None

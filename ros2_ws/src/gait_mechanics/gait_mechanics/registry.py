@@ -1,0 +1,167 @@
+"""
+Where systems are found: the built-in catalog, then description files on GAIT_SYSTEM_PATH.
+
+``GAIT_SYSTEM_PATH`` is a list of directories (separated by ``os.pathsep``); every ``*.yaml``
+file in them (not recursive) is a system description file
+(:mod:`gait_mechanics.description_file`).  Anywhere a system id is accepted, an explicit
+file path (containing a path separator or ending in ``.yaml``/``.yml``) works too.  A file that
+reuses a built-in id is refused, never shadows it; two files with one id on the path are
+refused too (the message names both).
+
+This module imports neither numpy nor sympy until a description is actually read.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+import os
+from pathlib import Path
+from typing import Any
+
+from gait_mechanics.catalog import SYSTEM_IDS
+from gait_mechanics.errors import ModelError
+
+__all__ = ['ENV_VAR', 'SystemSource', 'is_file_reference', 'list_systems', 'load_system',
+           'load_system_description', 'resolve_system', 'search_path']
+
+#: Environment variable listing directories of description files.
+ENV_VAR = 'GAIT_SYSTEM_PATH'
+_SUFFIXES = ('.yaml', '.yml')
+#: Most description files read from one directory.
+_MAX_FILES = 500
+
+
+@dataclass(frozen=True)
+class SystemSource:
+    """Where a system comes from: ``origin`` is 'built-in' or the file's path."""
+
+    id: str
+    origin: str
+    path: Path | None = None
+
+    @property
+    def builtin(self) -> bool:
+        """Return True for a catalog system."""
+        return self.path is None
+
+
+def search_path() -> list[Path]:
+    """Return the directories of GAIT_SYSTEM_PATH, in order (empty entries skipped)."""
+    raw = os.environ.get(ENV_VAR, '')
+    return [Path(p).expanduser() for p in raw.split(os.pathsep) if p.strip()]
+
+
+def is_file_reference(text: str) -> bool:
+    """Return True if ``text`` names a file rather than an id."""
+    return (os.sep in text or (os.altsep is not None and os.altsep in text)
+            or text.endswith(_SUFFIXES))
+
+
+def _peek_id(path: Path) -> str:
+    """Return the id of a description file (reads it safely; no derivation)."""
+    from gait_mechanics.safe_yaml import read_located
+
+    data, located = read_located(path)
+    if not isinstance(data, dict) or not isinstance(data.get('id'), str):
+        raise ModelError(f'{located.where(("id",))}: expected a description file with an '
+                         'id.')
+    return data['id']
+
+
+def _path_files() -> list[Path]:
+    files: list[Path] = []
+    for directory in search_path():
+        if not directory.is_dir():
+            continue
+        found = sorted(p for p in directory.iterdir() if p.suffix in _SUFFIXES and p.is_file())
+        files.extend(found[:_MAX_FILES])
+    return files
+
+
+def _check_not_builtin(sid: str, path: Path) -> None:
+    if sid in SYSTEM_IDS:
+        raise ModelError(f'{path}: id {sid!r} is a built-in system; a description file may '
+                         'not reuse it (give the file an id of its own).')
+
+
+def list_systems(*, errors: list[str] | None = None) -> list[SystemSource]:
+    """
+    Return every system: the built-ins, then the files on GAIT_SYSTEM_PATH.
+
+    :param errors: if given, broken or refused files are reported here (one line each)
+        instead of raising.
+    :raises ModelError: for a broken or refused file when ``errors`` is None.
+    """
+    out = [SystemSource(sid, 'built-in') for sid in SYSTEM_IDS]
+    seen: dict[str, Path] = {}
+    for path in _path_files():
+        try:
+            sid = _peek_id(path)
+            _check_not_builtin(sid, path)
+            if sid in seen:
+                raise ModelError(f'{path}: id {sid!r} is also defined by {seen[sid]}; ids on '
+                                 f'{ENV_VAR} must be unique.')
+        except ModelError as exc:
+            if errors is None:
+                raise
+            errors.append(str(exc).splitlines()[0])
+            continue
+        seen[sid] = path
+        out.append(SystemSource(sid, str(path), path))
+    return out
+
+
+def resolve_system(system: str) -> SystemSource:
+    """
+    Return where ``system`` (an id or a file path) comes from.
+
+    :raises ModelError: for an unknown id (listing the known ones), a missing file or a file
+        that reuses a built-in id.
+    """
+    if not isinstance(system, str) or not system:
+        raise ModelError(f'a system must be an id or a file path, got {system!r}.')
+    if is_file_reference(system):
+        path = Path(system).expanduser()
+        if not path.is_file():
+            raise ModelError(f'{system}: no such description file.')
+        sid = _peek_id(path)
+        _check_not_builtin(sid, path)
+        return SystemSource(sid, str(path), path)
+    if system in SYSTEM_IDS:
+        return SystemSource(system, 'built-in')
+    matches = [s for s in list_systems(errors=[]) if s.id == system]
+    if matches:
+        return matches[0]
+    known = [s.id for s in list_systems(errors=[])]
+    raise ModelError(f'unknown system {system!r}; known systems: {", ".join(known)} (files '
+                     f'are looked for on {ENV_VAR}).')
+
+
+def load_system_description(system: str) -> Any:
+    """Return the :class:`SystemDescription` of an id or a file path."""
+    source = resolve_system(system)
+    if source.builtin:
+        from gait_mechanics.catalog import get_description
+
+        return get_description(source.id)
+    from gait_mechanics.description_file import load_description_file
+
+    assert source.path is not None
+    return load_description_file(source.path)
+
+
+def load_system(system: str, params: Mapping[str, float] | None = None,
+                parameter_set: str | None = None, *, route: str = 'auto') -> Any:
+    """
+    Return the compiled model of a built-in id, an id on GAIT_SYSTEM_PATH or a file path.
+
+    Files are compiled into the content-keyed cache (:func:`model.compile_description`).
+    """
+    from gait_mechanics import model
+
+    source = resolve_system(system)
+    if source.builtin:
+        return model.load_model(source.id, params, parameter_set)
+    return model.compile_description(load_system_description(system), params, parameter_set,
+                                     route=route)

@@ -19,8 +19,8 @@ from gait_mechanics.cli import dispatch
 __all__ = ['COMMAND_MODULES', 'DASH_VALUE_OPTIONS', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitplan --help`` lists them.
-COMMAND_MODULES: tuple[str, ...] = ('systems', 'derive', 'inspect', 'gaits', 'simulate', 'plot',
-                                    'figures', 'cache')
+COMMAND_MODULES: tuple[str, ...] = ('systems', 'derive', 'new', 'inspect', 'gaits', 'simulate',
+                                    'plot', 'figures', 'cache')
 
 #: Options whose value may start with '-' (a negative number), e.g. ``--at -0.5,1``.
 DASH_VALUE_OPTIONS = ('--at', '--expr', '--offset', '--phase')

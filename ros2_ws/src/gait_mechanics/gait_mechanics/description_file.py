@@ -60,8 +60,7 @@ __all__ = ['DescriptionFileError', 'check_physical', 'description_from_data',
 
 _ID = re.compile(r'[a-z][a-z0-9_]{0,63}\Z')
 _TOP_KEYS = ('id', 'title', 'section', 'group', 'base', 'parameters', 'define', 'bodies',
-             'wheels', 'drag', 'momentum_scaling', 'joint_limits', 'parameter_sets', 'notes',
-             'gaits')
+             'wheels', 'drag', 'momentum_scaling', 'joint_limits', 'parameter_sets', 'notes')
 _RESERVED = frozenset({'t', 'pi', 'e'})
 
 

@@ -279,10 +279,28 @@ def library(system_id: str) -> tuple[GaitSpec, ...]:
     :raises GaitError: for an unknown system (the message lists the known ones).
     """
     if system_id not in _BUILDERS:
-        raise GaitError(f'unknown system {system_id!r}; known: {", ".join(_BUILDERS)}.')
+        return _user_gaits(system_id)
     if system_id not in _CACHE:
         _CACHE[system_id] = tuple(_BUILDERS[system_id]())
     return _CACHE[system_id]
+
+
+def _user_gaits(system: str) -> tuple[GaitSpec, ...]:
+    """Return the gaits of a description file's system (its gait file beside it, if any)."""
+    from gait_mechanics.errors import ModelError
+    from gait_mechanics.gait_file import gait_file_path, load_gait_file
+    from gait_mechanics.registry import load_system_description, resolve_system
+
+    try:
+        source = resolve_system(system)
+        if source.builtin or source.path is None:
+            raise ModelError(f'system {system!r} has no gait library.')
+        gaits = gait_file_path(source.path)
+        if not gaits.is_file():
+            return ()
+        return load_gait_file(gaits, load_system_description(system))
+    except ModelError as exc:
+        raise GaitError(str(exc).splitlines()[0]) from None
 
 
 def claim_verdict(spec: GaitSpec, result: Any) -> tuple[bool, str]:

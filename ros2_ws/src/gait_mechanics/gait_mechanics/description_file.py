@@ -383,7 +383,7 @@ def check_physical(desc: SystemDescription, located: Located | None = None) -> N
                     f'needs a positive {attr}, got {float(v.min()):g} at the defaults.')
     if desc.wheels:
         lfib = fiber_dim(desc.group)
-        w_xi, w_r = constraint_rows(desc)
+        w_xi, w_r = constraint_rows(desc, trig=False)
         symbols = desc.base + tuple(p.symbol for p in desc.parameters)
         k = _generic_rank(w_xi, symbols)
         full = _generic_rank(w_xi.row_join(w_r), symbols)

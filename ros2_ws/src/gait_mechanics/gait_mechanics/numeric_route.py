@@ -83,7 +83,7 @@ def classify(desc: SystemDescription) -> tuple[str, sp.Matrix, sp.Matrix, sp.Mat
     M = reduced_mass_matrix(desc, trig=False)
     if not desc.wheels:
         return 'purely_mechanical', M[:lfib, :lfib], M[:lfib, lfib:], None, M
-    w_xi, w_r = constraint_rows(desc)
+    w_xi, w_r = constraint_rows(desc, trig=False)
     k = _rank(w_xi, symbols)
     if k < lfib:
         raise ModelError(f'system {desc.id}: {k} independent wheel constraints on a fiber of '
@@ -205,7 +205,7 @@ def generate_numeric_source(desc: SystemDescription, *, key: str,
         names.append('metric_parts')
     parts.append(_function_source('mass_matrix', list(mass), mass.shape, args, arg_names, m))
     if desc.wheels:
-        w_xi, w_r = constraint_rows(desc)
+        w_xi, w_r = constraint_rows(desc, trig=False)
         parts.append(_function_source('omega_xi', list(w_xi), w_xi.shape, args, arg_names, m))
         parts.append(_function_source('omega_r', list(w_r), w_r.shape, args, arg_names, m))
         names += ['omega_xi', 'omega_r']

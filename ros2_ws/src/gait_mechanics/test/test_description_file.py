@@ -34,7 +34,20 @@ def _example(sid: str):
 
 
 def test_every_builtin_has_an_example():
-    assert sorted(p.stem for p in EXAMPLES.glob('*.yaml')) == sorted(SYSTEM_IDS)
+    stems = sorted(p.stem for p in EXAMPLES.glob('*.yaml'))
+    assert stems == sorted([*SYSTEM_IDS, 'viscous_chain4', 'viscous_chain5'])
+
+
+@pytest.mark.parametrize('n', [4, 5])
+def test_viscous_chain_examples(n):
+    """The shipped 4- and 5-link swimmers: numeric route, symmetric positive metric."""
+    model = load_system(str(EXAMPLES / f'viscous_chain{n}.yaml'))
+    assert model.system_type == 'viscous' and model.m == n - 1
+    r = np.random.default_rng(n).uniform(-1, 1, (n - 1, 20))
+    M = np.moveaxis(model.metric(r), -1, 0)
+    assert np.allclose(M, np.swapaxes(M, 1, 2), atol=1e-14)
+    assert np.all(np.linalg.eigvalsh(M) > 0)
+    assert model.height(r).shape == (3, (n - 1) * (n - 2) // 2, 20)
 
 
 @pytest.mark.parametrize('sid', SYSTEM_IDS)

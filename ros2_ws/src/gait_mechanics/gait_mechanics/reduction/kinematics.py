@@ -136,13 +136,14 @@ def resistance_matrix(desc: SystemDescription) -> sp.Matrix:
     return D.applyfunc(lambda e: tidy(e, trig=False))
 
 
-def _wheel_row(desc: SystemDescription, wheel: Wheel) -> sp.Matrix:
+def _wheel_row(desc: SystemDescription, wheel: Wheel, trig: bool = True) -> sp.Matrix:
     J = _planar_point_jacobian(desc.group, wheel.point, desc.base)
     normal = sp.Matrix([[-sp.sin(wheel.direction), sp.cos(wheel.direction)]])
-    return (normal * J).applyfunc(tidy)
+    return (normal * J).applyfunc(lambda e: tidy(e, trig=trig))
 
 
-def constraint_rows(desc: SystemDescription) -> tuple[sp.Matrix, sp.Matrix]:
+def constraint_rows(desc: SystemDescription, *, trig: bool = True
+                    ) -> tuple[sp.Matrix, sp.Matrix]:
     """
     Return ``(omega_xi, omega_r)``: one row per wheel, ``omega_xi xi + omega_r r_dot = 0``.
 
@@ -153,5 +154,5 @@ def constraint_rows(desc: SystemDescription) -> tuple[sp.Matrix, sp.Matrix]:
         return sp.zeros(0, lfib), sp.zeros(0, m)
     if desc.group not in ('SE(2)', 'SO(2)'):
         raise ModelError(f'system {desc.id}: wheels need a planar fiber, got {desc.group}.')
-    rows = sp.Matrix.vstack(*[_wheel_row(desc, w) for w in desc.wheels])
+    rows = sp.Matrix.vstack(*[_wheel_row(desc, w, trig) for w in desc.wheels])
     return rows[:, :lfib], rows[:, lfib:]

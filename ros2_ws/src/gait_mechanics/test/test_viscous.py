@@ -29,8 +29,10 @@ from gait_mechanics.simulate import simulate
 SHAPES = np.random.default_rng(7).uniform(-2.5, 2.5, (2, 50))
 
 
-def _links(r: np.ndarray, length: float) -> list[tuple[np.ndarray, np.ndarray, float,
-                                                        np.ndarray]]:
+Link = tuple[np.ndarray, np.ndarray, float, np.ndarray]
+
+
+def _links(r: np.ndarray, length: float) -> list[Link]:
     """
     Return per link (centre p (2,), dp/dr (2, 2), angle phi, dphi/dr (2,)) in the body frame.
 
@@ -121,7 +123,7 @@ def test_dissipation_metric_is_the_power(swimmer):
 
 
 def _rod_chain(length: float, c: float) -> SystemDescription:
-    """The floating chain of uniform rods with the swimmer's geometry (mass c l, m l^2/12)."""
+    """Return the floating chain of uniform rods of the swimmer's geometry (c l, m l^2/12)."""
     a1, a2 = symbol('alpha1'), symbol('alpha2')
     import sympy as sp
 

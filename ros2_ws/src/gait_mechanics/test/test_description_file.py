@@ -244,9 +244,6 @@ def test_cli_derive_systems_inspect(tmp_path, gaitplan):
     out = _gaitplan('derive', str(path), '--json')
     assert out.returncode == 0, out.stderr
     assert '"type": "purely_mechanical"' in out.stdout
-    listing = _gaitplan('systems', env={'GAIT_SYSTEM_PATH': str(tmp_path)})
-    assert listing.returncode == 0, listing.stderr
-    assert 'my_chain' in listing.stdout and str(path) in listing.stdout
     bad = _write(tmp_path, GOOD.replace('group: SE(2)', 'group: SE(5)'), 'bad.yaml')
     out = _gaitplan('derive', str(bad))
     assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
@@ -262,3 +259,15 @@ def test_cli_derive_systems_inspect(tmp_path, gaitplan):
     rec = json.loads(metric.stdout)
     M = np.asarray(rec['metric'])
     assert M.shape == (2, 2) and np.allclose(M, M.T) and np.all(np.linalg.eigvalsh(M) > 0)
+
+
+@pytest.mark.slow  # lists (and so derives, on a cold cache) every built-in system
+def test_cli_systems_lists_files_with_their_origin(tmp_path, gaitplan):
+    path = _write(tmp_path, GOOD, 'chain.yaml')
+    listing = gaitplan('systems', env={'GAIT_SYSTEM_PATH': str(tmp_path)})
+    assert listing.returncode == 0, listing.stderr
+    assert 'my_chain' in listing.stdout and str(path) in listing.stdout
+    _write(tmp_path, GOOD.replace('id: my_chain', 'id: trikke'), 'shadow.yaml')
+    listing = gaitplan('systems', env={'GAIT_SYSTEM_PATH': str(tmp_path)})
+    assert listing.returncode == 2 and 'my_chain' in listing.stdout
+    assert 'shadow.yaml' in listing.stderr and 'built-in system' in listing.stderr

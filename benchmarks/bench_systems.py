@@ -6,7 +6,8 @@ For N = 3..max-links and each kind (floating, wheeled, viscous) the chain of
 ``gaitplan new chain`` is compiled into a fresh cache by the numeric route (a vectorised
 linear solve per shape) and, up to ``--symbolic-max`` links, by the symbolic route
 (gait_mechanics.reduction); where both run, the largest difference of A and of the height
-functions at 200 random shapes is printed next to the times.  The 'auto' route takes the
+functions at 200 random shapes (relative to max(1, |value|), off the singular set) is printed
+next to the times.  The 'auto' route takes the
 numeric one for viscous systems and for more than
 ``gait_mechanics.numeric_route.SYMBOLIC_MAX_BASE`` base variables.
 No timing is asserted anywhere; this only prints.
@@ -34,8 +35,8 @@ def main() -> None:
     from gait_mechanics.model import compile_description
     from gait_mechanics.safe_yaml import parse_located
 
-    print(f'{"kind":9s} {"N":>2s} {"numeric s":>10s} {"symbolic s":>11s} {"max |dA|":>10s} '
-          f'{"max |dF|":>10s}')
+    print(f'{"kind":9s} {"N":>2s} {"numeric s":>10s} {"symbolic s":>11s} {"rel dA":>10s} '
+          f'{"rel dF":>10s}')
     for kind in args.kinds.split(','):
         for n in range(3, args.max_links + 1):
             text = chain_text(n, kind)
@@ -50,8 +51,9 @@ def main() -> None:
                 sym_s = f'{time.perf_counter() - t0:.2f}'
                 r = np.random.default_rng(0).uniform(-2, 2, (n - 1, 200))
                 r = r[:, np.abs(sym.singular_value(r)) > 1e-3]
-                dA = f'{np.max(np.abs(sym.A(r) - num.A(r))):.1e}'
-                dF = f'{np.max(np.abs(sym.height(r) - num.height(r))):.1e}'
+                a_s, f_s = sym.A(r), sym.height(r)
+                dA = f'{np.max(np.abs(a_s - num.A(r)) / np.maximum(1, np.abs(a_s))):.1e}'
+                dF = f'{np.max(np.abs(f_s - num.height(r)) / np.maximum(1, np.abs(f_s))):.1e}'
             print(f'{kind:9s} {n:2d} {t_num:10.2f} {sym_s:>11s} {dA:>10s} {dF:>10s}',
                   flush=True)
 

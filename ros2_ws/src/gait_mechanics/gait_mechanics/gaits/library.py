@@ -219,6 +219,35 @@ def _trikke() -> list[GaitSpec]:
     ]
 
 
+def _purcell_swimmer() -> list[GaitSpec]:
+    sid = 'purcell_swimmer'
+    q = PI / 4
+    return [
+        GaitSpec(sid, 'circle', 'circle of radius pi/4 about the straight shape, '
+                 'counter-clockwise',
+                 Claim('x', 0, ('theta',), 0.0,
+                       text='a loop about the straight shape swims, without turning'),
+                 'Purcell (1977); Hatton and Choset (2013)', True, (),
+                 _expr('circle', ('pi/4*cos(t)', 'pi/4*sin(t)'),
+                       'alpha = pi/4 (cos t, sin t)')),
+        GaitSpec(sid, 'square', "Purcell's square stroke: one joint at a time",
+                 Claim('x', 0, ('theta',), 0.0,
+                       text="Purcell's stroke: the swimmer advances without turning"),
+                 'Purcell (1977), Fig. 8', True, (),
+                 _poly('square', [(-q, -q), (q, -q), (q, q), (-q, q)],
+                       'square of half width pi/4 about the straight shape, counter-clockwise, '
+                       'one joint moving at a time')),
+        GaitSpec(sid, 'reciprocal', 'reciprocal stroke: a segment traced forwards and back',
+                 Claim('x', 0, gait_class='kinematic',
+                       text='scallop theorem: a reciprocal stroke gives no net motion'),
+                 'Purcell (1977), the scallop theorem', True, (),
+                 _expr('reciprocal', ('pi/4*sin(t)', 'pi/8*sin(t)'),
+                       'alpha = (pi/4, pi/8) sin t'),
+                 expected='no net motion (the scallop theorem): the claimed direction does '
+                          'not move, by design'),
+    ]
+
+
 def library_systems() -> tuple[str, ...]:
     """Return the ids of the systems that have library gaits."""
     return tuple(_BUILDERS)
@@ -238,6 +267,7 @@ _BUILDERS: dict[str, Any] = {
     'snakeboard': lambda: _mixed('snakeboard'),
     'vi_snakeboard': lambda: _mixed('vi_snakeboard'),
     'four_link_snake': lambda: _mixed('four_link_snake'),
+    'purcell_swimmer': _purcell_swimmer,
 }
 _CACHE: dict[str, tuple[GaitSpec, ...]] = {}
 
@@ -249,10 +279,28 @@ def library(system_id: str) -> tuple[GaitSpec, ...]:
     :raises GaitError: for an unknown system (the message lists the known ones).
     """
     if system_id not in _BUILDERS:
-        raise GaitError(f'unknown system {system_id!r}; known: {", ".join(_BUILDERS)}.')
+        return _user_gaits(system_id)
     if system_id not in _CACHE:
         _CACHE[system_id] = tuple(_BUILDERS[system_id]())
     return _CACHE[system_id]
+
+
+def _user_gaits(system: str) -> tuple[GaitSpec, ...]:
+    """Return the gaits of a description file's system (its gait file beside it, if any)."""
+    from gait_mechanics.errors import ModelError
+    from gait_mechanics.gait_file import gait_file_path, load_gait_file
+    from gait_mechanics.registry import load_system_description, resolve_system
+
+    try:
+        source = resolve_system(system)
+        if source.builtin or source.path is None:
+            raise ModelError(f'system {system!r} has no gait library.')
+        gaits = gait_file_path(source.path)
+        if not gaits.is_file():
+            return ()
+        return load_gait_file(gaits, load_system_description(system))
+    except ModelError as exc:
+        raise GaitError(str(exc).splitlines()[0]) from None
 
 
 def claim_verdict(spec: GaitSpec, result: Any) -> tuple[bool, str]:

@@ -387,6 +387,8 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
     joint_names: list[list[str]] = [[] for _ in range(m)]
     height = wheel_radius if has_wheels else 0.0
     viz = 0.04 * max(scale, 0.5)
+    # the stiffest contact MuJoCo resolves stably: time constant two steps, critical damping
+    solref = f'{2.0 * timestep:.17g} 1'
 
     def body_xml(i: int, indent: str) -> list[str]:
         b = bodies[i]
@@ -425,9 +427,11 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
                    'conaffinity="0" rgba="0.2 0.4 0.8 1"/>')
         for c in children.get(i, []):
             link = links[c]
-            out.append(f'{indent}  <geom type="capsule" size="{viz / 3:.6g}" '
-                       f'fromto="0 0 0 {_fmt(link.pos + link.rot @ (link.anchor if link.anchor is not None else np.zeros(3)))}" '  # noqa: E501
-                       'contype="0" conaffinity="0" rgba="0.6 0.6 0.6 1"/>')
+            tip = link.pos if link.anchor is None else link.pos + link.rot @ link.anchor
+            if float(np.linalg.norm(tip)) > 1e-6:  # a rod to the joint, for the viewer
+                out.append(f'{indent}  <geom type="capsule" size="{viz / 3:.6g}" '
+                           f'fromto="0 0 0 {_fmt(tip)}" contype="0" conaffinity="0" '
+                           'rgba="0.6 0.6 0.6 1"/>')
             out.extend(body_xml(c, indent + '  '))
         for wi, (pi, d, R) in enumerate(wheel_parent):
             if pi != i:
@@ -441,7 +445,8 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
             out.append(f'{indent}    {_inertial(wm, np.eye(3) * wI)}')
             out.append(f'{indent}    <geom name={quoteattr("tyre_" + wheels[wi].name)} '
                        f'type="sphere" size="{wheel_radius:.17g}" '
-                       f'friction="{friction:.17g} 0 0" condim="3" rgba="0.1 0.1 0.1 1"/>')
+                       f'friction="{friction:.17g} 0 0" condim="3" solref="{solref}" '
+                       'rgba="0.1 0.1 0.1 1"/>')
             out.append(f'{indent}  </body>')
         out.append(f'{indent}</body>')
         return out
@@ -458,7 +463,7 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
     ]
     if has_wheels:
         lines.append(f'    <geom name="floor" type="plane" size="0 0 1" '
-                     f'friction="{friction:.17g} 0 0" condim="3"/>')
+                     f'friction="{friction:.17g} 0 0" condim="3" solref="{solref}"/>')
     lines.extend(body_xml(root, '    '))
     lines.append('  </worldbody>')
     if any(len(j) == 0 for j in joint_names):
@@ -496,8 +501,10 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
         for j in names:
             jid = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, j)
             ids.append(jid)
-            # the inertia the servo feels, the rest of the system free: 1 / (M^-1)_jj
-            inertia = 1.0 / float(Minv[mj.jnt_dofadr[jid], mj.jnt_dofadr[jid]])
+            # the inertia the servo feels: the rest of the system free, 1 / (M^-1)_jj, when it
+            # floats or pivots; held, M_jj, on wheels (the constraints hold the fiber)
+            dof = mj.jnt_dofadr[jid]
+            inertia = float(M[dof, dof]) if has_wheels else 1.0 / float(Minv[dof, dof])
             kp, kv = omega ** 2 * inertia, 2.0 * omega * inertia
             ap = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_ACTUATOR, 'kp_' + j)
             av = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_ACTUATOR, 'kv_' + j)

@@ -40,7 +40,7 @@ ALLOWED = {
 COMMON_MAY_USE = {'gait_mechanics', 'gait_mechanics.catalog', 'gait_mechanics.errors',
                   'gait_mechanics.model', 'gait_mechanics.timing'}
 #: Third-party modules the mechanics core may import (besides the standard library).
-MECHANICS_THIRD_PARTY = {'numpy', 'scipy', 'sympy', 'matplotlib'}
+MECHANICS_THIRD_PARTY = {'numpy', 'scipy', 'sympy', 'matplotlib', 'mujoco'}
 
 
 @dataclass(frozen=True)

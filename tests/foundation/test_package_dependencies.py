@@ -25,7 +25,7 @@ PYTHON_KEYS = {
     'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'sympy': 'python3-sympy',
     'matplotlib': 'python3-matplotlib', 'yaml': 'python3-yaml', 'serial': 'python3-serial',
     'rosbags': 'python3-rosbags-pip', 'pytest': 'python3-pytest',
-    'hypothesis': 'python3-hypothesis',
+    'hypothesis': 'python3-hypothesis', 'mujoco': 'python3-mujoco-pip',
 }
 #: Modules that come with a declared key under another name.
 PROVIDED_BY = {'ament_flake8': 'ament_flake8', 'ament_pep257': 'ament_pep257',

@@ -3,7 +3,7 @@
 <package format="3">
   <name>gait_mechanics</name>
   <version>0.1.0</version>
-  <description>Geometric-mechanics core of the gait suite (Lie groups, system descriptions, the reduction, compiled and cached evaluators, the system catalog, gaits, their evaluation and simulation, plotting) and its command line gaitplan; pure Python, no ROS, also installable with pip.</description>
+  <description>Geometric-mechanics core of the gait suite (Lie groups, system descriptions, the reduction, compiled and cached evaluators, the system catalog, gaits, their evaluation and simulation, plotting, the MuJoCo physics twin built from the descriptions) and its command line gaitplan; pure Python, no ROS, also installable with pip.</description>
   <maintainer email="gait-suite@example.org">Gait suite maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,6 +11,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-sympy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- optional: the physics twin (gait_mechanics.physics, gaitplan physics) -->
+  <exec_depend>python3-mujoco-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

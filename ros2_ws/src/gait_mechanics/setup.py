@@ -5,7 +5,8 @@ Install gait_mechanics: with colcon (ament_python) or with pip, no ROS needed.
 ``gaitplan`` on PATH and pulls the core's dependencies; the exact versions the suite is
 tested with are pinned in ``requirements/``. The lower bounds of install_requires are the
 oldest versions the package's tests passed with (numpy 1.26.4, scipy 1.11.4, sympy 1.12.1,
-matplotlib 3.8.4, on Python 3.11).
+matplotlib 3.8.4, on Python 3.11).  ``pip install 'ros2_ws/src/gait_mechanics[physics]'``
+adds mujoco for ``gaitplan physics`` (tested with the version pinned in requirements/python.txt).
 """
 
 from setuptools import find_packages, setup
@@ -28,7 +29,8 @@ setup(
         'sympy>=1.12.1',
         'matplotlib>=3.8.4',
     ],
-    extras_require={'test': ['pytest>=8', 'hypothesis>=6.100']},
+    # the physics twin (gait_mechanics.physics, gaitplan physics); imported lazily
+    extras_require={'test': ['pytest>=8', 'hypothesis>=6.100'], 'physics': ['mujoco>=3.2']},
     zip_safe=False,
     maintainer='Gait suite maintainers',
     maintainer_email='gait-suite@example.org',

@@ -100,16 +100,28 @@ def _rot(axis: np.ndarray, angle: float) -> np.ndarray:
 
 
 def _quat(R: np.ndarray) -> np.ndarray:
-    """Return the unit quaternion (w, x, y, z) of a rotation matrix."""
-    w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
-    x = math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0
-    y = math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0
-    z = math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0
-    x = math.copysign(x, R[2, 1] - R[1, 2])
-    y = math.copysign(y, R[0, 2] - R[2, 0])
-    z = math.copysign(z, R[1, 0] - R[0, 1])
-    q = np.array([w, x, y, z])
-    return q / np.linalg.norm(q)
+    """Return the unit quaternion (w, x, y, z) of a rotation matrix (Shepperd's method)."""
+    t = float(np.trace(R))
+    diag = [t, R[0, 0], R[1, 1], R[2, 2]]
+    i = int(np.argmax(diag))
+    if i == 0:
+        w = math.sqrt(1.0 + t) / 2.0
+        q = [w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w),
+             (R[1, 0] - R[0, 1]) / (4 * w)]
+    elif i == 1:
+        x = math.sqrt(1.0 + 2 * R[0, 0] - t) / 2.0
+        q = [(R[2, 1] - R[1, 2]) / (4 * x), x, (R[0, 1] + R[1, 0]) / (4 * x),
+             (R[0, 2] + R[2, 0]) / (4 * x)]
+    elif i == 2:
+        y = math.sqrt(1.0 + 2 * R[1, 1] - t) / 2.0
+        q = [(R[0, 2] - R[2, 0]) / (4 * y), (R[0, 1] + R[1, 0]) / (4 * y), y,
+             (R[1, 2] + R[2, 1]) / (4 * y)]
+    else:
+        z = math.sqrt(1.0 + 2 * R[2, 2] - t) / 2.0
+        q = [(R[1, 0] - R[0, 1]) / (4 * z), (R[0, 2] + R[2, 0]) / (4 * z),
+             (R[1, 2] + R[2, 1]) / (4 * z), z]
+    qa = np.array(q, dtype=float)
+    return qa / np.linalg.norm(qa)
 
 
 def _fmt(v: Sequence[float]) -> str:
@@ -321,7 +333,7 @@ def _check_positive(value: float, what: str) -> float:
     return v
 
 
-def build_physics_model(system_id: str, params: Mapping[str, float] | None = None,
+def build_physics_model(system: Any, params: Mapping[str, float] | None = None,
                         parameter_set: str | None = None, *, friction: float = 10.0,
                         timestep: float = 1e-3, servo_bandwidth: float | None = None,
                         wheel_radius: float | None = None,
@@ -330,7 +342,7 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
     """
     Generate and compile the MuJoCo model of a catalog system (module docstring).
 
-    :param system_id: catalog id.
+    :param system: catalog id or a :class:`~gait_mechanics.description.SystemDescription`.
     :param params: parameter overrides; ``parameter_set`` a named set.
     :param friction: Coulomb friction coefficient wheel/floor (> 0).
     :param timestep: physics step in seconds (> 0, at most 0.01).
@@ -348,7 +360,8 @@ def build_physics_model(system_id: str, params: Mapping[str, float] | None = Non
     timestep = _check_positive(timestep, 'timestep')
     if timestep > 0.01:
         raise GaitError(f'timestep must be at most 0.01 s, got {timestep!r}.')
-    desc = get_description(system_id)
+    desc = get_description(system) if isinstance(system, str) else system
+    system_id = desc.id
     values = desc.resolve_parameters(params, parameter_set)
     mujoco = import_mujoco()
     bodies, wheels = _placements(desc, values)

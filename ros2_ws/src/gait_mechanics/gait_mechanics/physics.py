@@ -710,8 +710,8 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
     com0 = np.array(data.subtree_com[0])
     check_com = not pm.has_wheels and pm.group == 'SE(2)'
     T = n * float(gait.period)
-    steps = int(round(T / pm.timestep))
-    ends = {int(round((c + 1) * float(gait.period) / pm.timestep)) for c in range(n)}
+    steps = round(T / pm.timestep)
+    ends = {round((c + 1) * float(gait.period) / pm.timestep) for c in range(n)}
     # commands at the start of each step, and the shape the gait wants at its end
     t_cmd = np.arange(steps + 1) * pm.timestep
     r_cmd, rd_cmd = gait.r(t_cmd), gait.r_dot(t_cmd)

@@ -565,6 +565,10 @@ class PhysicsResult:
     max_tracking_error: float
     wall_time: float
     steps: int
+    #: mixed systems: largest |rho_MuJoCo - rho_predicted| over the run (rho from MuJoCo's
+    #: body velocity by eq. 5.9) and the largest |rho_predicted|; else None
+    rho_error: float | None = None
+    rho_max: float | None = None
 
     def to_json(self) -> dict[str, Any]:
         """Return the object of ``gaitplan physics --json``."""
@@ -579,6 +583,8 @@ class PhysicsResult:
             'friction': self.friction,
             'per_cycle': np.asarray(self.per_cycle, float).tolist(),
             'max_tracking_error': self.max_tracking_error,
+            'rho_error': self.rho_error,
+            'rho_max': self.rho_max,
             'real_time_factor': (self.cycles * self.period / self.wall_time
                                  if self.wall_time > 0 else None),
         }
@@ -725,6 +731,12 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
     com = np.empty((steps, 3)) if check_com else None
     shapes = np.empty((steps, shape_adr.size))
     angle_idx = list(group.angle_indices) if pm.group != 'SO(3)' else []
+    track_rho = bool(model.has_momentum) and pm.group == 'SE(2)'
+    rho_t: list[float] = []
+    rho_mj: list[np.ndarray] = []
+    g_before = np.eye(4)
+    if track_rho:
+        from gait_mechanics.simulate import momentum_from_velocity
     # the fiber angle is read often enough to unwrap it (well below pi per read)
     stride = max(1, int(0.01 / pm.timestep))
     ctrl = data.ctrl
@@ -736,6 +748,8 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
         shapes[step - 1] = data.qpos[shape_adr]
         if com is not None:
             com[step - 1] = data.subtree_com[0]
+        if track_rho and (step + 1) % stride == 0:
+            g_before = _fiber_matrix(pm, data, shapes[step - 1])
         if step % stride == 0 or step in ends:
             if not np.all(np.isfinite(data.qpos)) or data.warning[
                     mujoco.mjtWarning.mjWARN_BADQACC].number:
@@ -750,7 +764,23 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
             coords_prev = c
             if step in ends:
                 per_cycle.append(unwrapped.copy())
+            if track_rho and step % stride == 0 and step >= 2:
+                # the momentum MuJoCo's motion carries (eq. 5.9 solved for rho), from the body
+                # velocity over the last step
+                H = np.linalg.inv(g_before) @ _fiber_matrix(pm, data, shapes[step - 1])
+                xi = np.array([H[0, 3], H[1, 3], math.atan2(H[1, 0], H[0, 0])]) / pm.timestep
+                r_mid = 0.5 * (shapes[step - 1] + shapes[step - 2])
+                rd = (shapes[step - 1] - shapes[step - 2]) / pm.timestep
+                rho_t.append(data.time - 0.5 * pm.timestep)
+                rho_mj.append(momentum_from_velocity(model, r_mid, rd, xi)[0])
     wall = time.perf_counter() - start
+    rho_err = rho_size = None
+    if rho_mj:
+        # the prediction's rho at the same times (it is sampled densely: linear interpolation)
+        ref = np.array([np.interp(rho_t, pred.t, pred.rho[i]) for i in range(pred.rho.shape[0])])
+        got = np.array(rho_mj).T
+        rho_err = float(np.max(np.abs(got - ref)))
+        rho_size = float(np.max(np.abs(ref)))
     net = per_cycle[-1]
     track = float(np.max(np.abs(shapes.T - r_cmd[:, 1:])))
     com_drift = float(np.max(np.linalg.norm(com - com0, axis=1))) if com is not None else None
@@ -758,4 +788,4 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
                          friction if pm.has_wheels else None, pm.timestep,
                          tuple(model.fiber_coordinates), np.asarray(net), np.asarray(pred.net),
                          np.asarray(per_cycle), com_drift, track, wall,
-                         steps)
+                         steps, rho_err, rho_size)

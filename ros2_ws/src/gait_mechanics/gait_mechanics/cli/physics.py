@@ -8,7 +8,9 @@ at the identity at rest, as ``gaitplan simulate``. With ``--json`` prints one ob
 keys system, gait, cycles, fiber_coordinates, net (MuJoCo, body frame of the description,
 from the identity), predicted (the reduced prediction), com_drift (largest distance the
 centre of mass moved, for systems without wheels or pivot; else null), timestep, period,
-friction, per_cycle, max_tracking_error, real_time_factor. ``--write-mjcf FILE`` writes the
+friction, per_cycle, max_tracking_error, rho_error and rho_max (mixed systems: the largest
+|rho| difference, rho from MuJoCo's body velocity by eq. 5.9, and the largest predicted |rho|),
+real_time_factor. ``--write-mjcf FILE`` writes the
 generated model for MuJoCo's own viewer (``python -m mujoco.viewer --mjcf FILE``). Needs the
 optional mujoco package (``pip install 'gait_mechanics[physics]'``).
 """
@@ -60,6 +62,9 @@ def _run(args: argparse.Namespace) -> int:
     print(f'  predicted  {fmt(result.predicted)}')
     if result.com_drift is not None:
         print(f'  com drift  {result.com_drift:.3g}')
+    if result.rho_error is not None:
+        print(f'  rho        largest |MuJoCo - predicted| {result.rho_error:.3g} '
+              f'(largest |rho| {result.rho_max:.3g})')
     print(f'  tracking   {result.max_tracking_error:.3g} rad (largest shape error)')
     return 0
 

@@ -7,7 +7,8 @@ venv without system site packages, from the package registry, with the suite's p
 constraints so that the versions match requirements/. Every command then runs with an
 environment that holds no ROS (no AMENT_PREFIX_PATH, PYTHONPATH or colcon overlay) and
 ``PATH`` starting with the venv: ``gaitplan systems``, ``gaitplan simulate vi_snakeboard
-KD_phi1 --json`` and pytest over gait_mechanics' own tests (the two ament lint tests skip).
+KD_phi1 --json``, ``gaitplan physics`` without the optional mujoco (a clear error) and pytest
+over gait_mechanics' own tests (the two ament lint tests and the physics tests skip).
 """
 
 from __future__ import annotations
@@ -79,6 +80,14 @@ def test_gait_mechanics_installs_with_pip_and_runs_without_ros(tmp_path: Path) -
     assert answer['system'] == 'vi_snakeboard' and answer['gait'] == 'KD_phi1'
     assert answer['fiber_coordinates'] == ['x', 'y', 'theta']
     assert abs(answer['net'][0]) > 0.1  # Ch. 8: KD phi1 drives the board along x
+    # mujoco is an optional extra ([physics]), not installed here: a clear one-line error
+    physics = subprocess.run(['gaitplan', 'physics', 'floating_snake', 'phi1'], env=env,
+                             cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                             check=False)
+    assert physics.returncode == 2, physics.stderr
+    assert physics.stderr.strip().splitlines() == [
+        "error: the physics twin needs the mujoco package: pip install "
+        "'gait_mechanics[physics]' (or mujoco, pinned in requirements/python.txt)."]
 
     # The package's own tests, run from the repository (its pytest.ini and conftest.py),
     # against the installed package.
@@ -86,5 +95,7 @@ def test_gait_mechanics_installs_with_pip_and_runs_without_ros(tmp_path: Path) -
                    str(PACKAGE / 'test')], env, ROOT, 1500)
     summary = report.strip().splitlines()[-1]
     assert re.search(r'\d+ passed', summary) and not re.search(r'failed|error', summary), summary
-    assert '2 skipped' in summary, summary  # the two ament lint tests, and only they
+    # the two ament lint tests and the physics tests (no mujoco), and only they
+    assert '3 skipped' in summary, summary
     assert 'ament_flake8 is a ROS tool' in report and 'ament_pep257 is a ROS tool' in report
+    assert "could not import 'mujoco'" in report

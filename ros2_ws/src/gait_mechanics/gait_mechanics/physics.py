@@ -596,10 +596,10 @@ def _fiber_matrix(pm: PhysicsModel, data: Any, r: np.ndarray) -> np.ndarray:
     T[:3, :3] = np.asarray(data.xmat[pm.root_body]).reshape(3, 3)
     T[:3, 3] = data.xpos[pm.root_body]
     p, R = pm.root_pose(r)
-    H = np.eye(4)
-    H[:3, :3] = R
-    H[:3, 3] = p
-    return T @ np.linalg.inv(H)
+    Hinv = np.eye(4)  # h(r)^-1 of the rigid motion (R, p): (R^T, -R^T p)
+    Hinv[:3, :3] = R.T
+    Hinv[:3, 3] = -R.T @ p
+    return T @ Hinv
 
 
 def _fiber_coords(pm: PhysicsModel, G: np.ndarray, group: Any) -> np.ndarray:
@@ -733,10 +733,8 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
     angle_idx = list(group.angle_indices) if pm.group != 'SO(3)' else []
     track_rho = bool(model.has_momentum) and pm.group == 'SE(2)'
     rho_t: list[float] = []
-    rho_mj: list[np.ndarray] = []
+    rho_xi: list[np.ndarray] = []
     g_before = np.eye(4)
-    if track_rho:
-        from gait_mechanics.simulate import momentum_from_velocity
     # the fiber angle is read often enough to unwrap it (well below pi per read)
     stride = max(1, int(0.01 / pm.timestep))
     ctrl = data.ctrl
@@ -765,20 +763,29 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
             if step in ends:
                 per_cycle.append(unwrapped.copy())
             if track_rho and step % stride == 0 and step >= 2:
-                # the momentum MuJoCo's motion carries (eq. 5.9 solved for rho), from the body
-                # velocity over the last step
-                H = np.linalg.inv(g_before) @ _fiber_matrix(pm, data, shapes[step - 1])
-                xi = np.array([H[0, 3], H[1, 3], math.atan2(H[1, 0], H[0, 0])]) / pm.timestep
-                r_mid = 0.5 * (shapes[step - 1] + shapes[step - 2])
-                rd = (shapes[step - 1] - shapes[step - 2]) / pm.timestep
+                # MuJoCo's body velocity over the last step (SE(2): g_before^-1 g)
+                Rb, pb = g_before[:2, :2], g_before[:2, 3]
+                G = _fiber_matrix(pm, data, shapes[step - 1])
+                dp = Rb.T @ (G[:2, 3] - pb)
+                dR = Rb.T @ G[:2, :2]
                 rho_t.append(data.time - 0.5 * pm.timestep)
-                rho_mj.append(momentum_from_velocity(model, r_mid, rd, xi)[0])
+                rho_xi.append(np.array([dp[0], dp[1], math.atan2(dR[1, 0], dR[0, 0])])
+                              / pm.timestep)
     wall = time.perf_counter() - start
     rho_err = rho_size = None
-    if rho_mj:
+    if rho_xi:
+        # the momentum MuJoCo's motion carries: eq. 5.9 solved for rho (as
+        # simulate.momentum_from_velocity, all samples at once), at the middle of each step
+        idx = np.rint(np.array(rho_t) / pm.timestep - 0.5).astype(int)  # step index
+        r_mid = 0.5 * (shapes[idx] + shapes[idx - 1]).T
+        rd = ((shapes[idx] - shapes[idx - 1]) / pm.timestep).T
+        A = np.asarray(model.A(r_mid), float).reshape(model.l, model.m, -1)
+        Gb = np.asarray(model.Gamma_bar(r_mid), float).reshape(model.l, -1, r_mid.shape[1])
+        b = np.array(rho_xi).T + np.einsum('ijn,jn->in', A, rd)
+        rho_mj = np.einsum('npi,in->np', np.linalg.pinv(Gb.transpose(2, 0, 1)), b)
         # the prediction's rho at the same times (it is sampled densely: linear interpolation)
         ref = np.array([np.interp(rho_t, pred.t, pred.rho[i]) for i in range(pred.rho.shape[0])])
-        got = np.array(rho_mj).T
+        got = rho_mj.T
         rho_err = float(np.max(np.abs(got - ref)))
         rho_size = float(np.max(np.abs(ref)))
     net = per_cycle[-1]

@@ -659,6 +659,36 @@ def _group_matrix4(group: Any, name: str, q: np.ndarray) -> np.ndarray:
     return G
 
 
+def _start_at_rest(pm: PhysicsModel, model: Any, data: Any, r0: np.ndarray, rd0: np.ndarray,
+                   mujoco: Any) -> None:
+    """
+    Put the model at g = e, shape r0, moving as a system at rest does (eq. 5.9, rho = 0).
+
+    The fiber velocity xi0 = -A(r0) rd0; the joint velocities are finite differences of the
+    configuration along it, and each wheel spins at its rolling speed over its radius.
+    """
+    mj, group = pm.model, model.group
+    r0 = np.asarray(r0, float)
+    rd0 = np.asarray(rd0, float)
+    xi0 = -np.asarray(model.A(r0), float).reshape(model.l, model.m) @ rd0
+    eps = 1e-6
+    qs = []
+    for s in (-eps, eps):
+        g4 = _group_matrix4(group, pm.group, group.exp(s * xi0))
+        _set_configuration(pm, data, g4, r0 + s * rd0, mujoco)
+        qs.append(np.array(data.qpos))
+    qvel = np.zeros(mj.nv)
+    mujoco.mj_differentiatePos(mj, qvel, 2 * eps, qs[0], qs[1])
+    _set_configuration(pm, data, np.eye(4), r0, mujoco)
+    data.qvel[:] = qvel
+    mujoco.mj_forward(mj, data)
+    vel = np.zeros(6)
+    for wid in pm.wheel_bodies:
+        mujoco.mj_objectVelocity(mj, data, mujoco.mjtObj.mjOBJ_BODY, wid, vel, 1)
+        data.qvel[mj.body_dofadr[wid]] = vel[3] / pm.wheel_radius  # local x: rolling direction
+    mujoco.mj_forward(mj, data)
+
+
 def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
                 params: Mapping[str, float] | None = None, parameter_set: str | None = None,
                 friction: float = 10.0, period: float | None = None, timestep: float = 1e-3,
@@ -690,29 +720,8 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
     mj = pm.model
     data = mujoco.MjData(mj)
     group = model.group
-    # the start: shape r(0), g = e, velocities of rest (finite differences of the pose)
-    r0, rd0 = gait.r(0.0), gait.r_dot(0.0)
-    xi0 = -np.asarray(model.A(r0), float).reshape(model.l, model.m) @ rd0
-    eps = 1e-6
-    qs = []
-    for s in (-eps, eps):
-        g4 = _group_matrix4(group, pm.group, group.exp(s * xi0))
-        _set_configuration(pm, data, g4, r0 + s * rd0, mujoco)
-        qs.append(np.array(data.qpos))
-    qvel = np.zeros(mj.nv)
-    mujoco.mj_differentiatePos(mj, qvel, 2 * eps, qs[0], qs[1])
-    _set_configuration(pm, data, np.eye(4), r0, mujoco)
-    if pm.has_wheels:
-        # rest on the floor: drop the small penetration the soft contact needs
-        pass
-    data.qvel[:] = qvel
-    mujoco.mj_forward(mj, data)
-    vel = np.zeros(6)
-    for wid in pm.wheel_bodies:
-        mujoco.mj_objectVelocity(mj, data, mujoco.mjtObj.mjOBJ_BODY, wid, vel, 1)
-        jadr = mj.body_dofadr[wid]
-        data.qvel[jadr] = vel[3] / pm.wheel_radius  # local x is the rolling direction
-    mujoco.mj_forward(mj, data)
+    r0 = gait.r(0.0)
+    _start_at_rest(pm, model, data, r0, gait.r_dot(0.0), mujoco)
     com0 = np.array(data.subtree_com[0])
     check_com = not pm.has_wheels and pm.group == 'SE(2)'
     T = n * float(gait.period)

@@ -63,6 +63,8 @@ from gait_mechanics.errors import GaitError, ModelError
 __all__ = [
     'PhysicsModel',
     'PhysicsResult',
+    'PhysicsState',
+    'PhysicsTwin',
     'build_physics_model',
     'import_mujoco',
     'run_physics',
@@ -805,3 +807,134 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
                          tuple(model.fiber_coordinates), np.asarray(net), np.asarray(pred.net),
                          np.asarray(per_cycle), com_drift, track, wall,
                          steps, rho_err, rho_size)
+
+
+# -- a twin stepped by commands (for the mock bridge) --------------------------------------
+@dataclass(frozen=True)
+class PhysicsState:
+    """
+    The physics twin at one instant.
+
+    :param time: simulated seconds since the start.
+    :param r: measured shape (joint angles of the base variables), (m,).
+    :param r_dot: measured shape velocity, (m,).
+    :param g: fiber coordinates from the start (angles unwrapped), (l,).
+    """
+
+    time: float
+    r: np.ndarray
+    r_dot: np.ndarray
+    g: np.ndarray
+
+
+class PhysicsTwin:
+    """
+    MuJoCo stepped by stamped joint commands: the backend a mock bridge can wrap (no ROS).
+
+    Between two commands each servo tracks the last command extrapolated with its velocity
+    (``r + r_dot (t - stamp)``, a first-order hold, as a servo with velocity feed-forward).
+    Starts at g = e at rest with shape ``r0``. ``snapshot``/``restore`` save and rewind the
+    whole simulation state (for a bridge that revises motion made without commands).
+    """
+
+    def __init__(self, system_id: str, r0: Sequence[float], *,
+                 params: Mapping[str, float] | None = None,
+                 parameter_set: str | None = None, friction: float = 10.0,
+                 timestep: float = 1e-3, physics: PhysicsModel | None = None) -> None:
+        """Build (or take) the model and put it at rest at shape ``r0``."""
+        from gait_mechanics.model import load_model
+
+        self._mujoco = import_mujoco()
+        self.model = load_model(system_id, params, parameter_set)
+        self.physics = physics if physics is not None else build_physics_model(
+            system_id, params, parameter_set, friction=friction, timestep=timestep)
+        r0 = np.asarray(r0, dtype=float).ravel()
+        if r0.size != int(self.model.m) or not np.all(np.isfinite(r0)):
+            raise GaitError(f'r0 must be {self.model.m} finite values, got {r0.tolist()}.')
+        self.data = self._mujoco.MjData(self.physics.model)
+        _start_at_rest(self.physics, self.model, self.data, r0, np.zeros_like(r0),
+                       self._mujoco)
+        mj = self.physics.model
+        self._adr = np.array([mj.jnt_qposadr[ids[0]] for ids in self.physics.shape_joints])
+        self._dof = np.array([mj.jnt_dofadr[ids[0]] for ids in self.physics.shape_joints])
+        self._k = np.array([k for k, _, _ in self.physics.actuators], dtype=int)
+        self._p = np.array([a for _, a, _ in self.physics.actuators], dtype=int)
+        self._v = np.array([a for _, _, a in self.physics.actuators], dtype=int)
+        self._cmd = (0.0, r0.copy(), np.zeros_like(r0))
+        self._angles = list(self.model.group.angle_indices) if self.physics.group != 'SO(3)' \
+            else []
+        self._g = _fiber_coords(self.physics, _fiber_matrix(self.physics, self.data, r0),
+                                self.model.group)
+        self._g_raw = self._g.copy()
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the start."""
+        return float(self.data.time)
+
+    def command(self, time: float, positions: Sequence[float],
+                velocities: Sequence[float]) -> PhysicsState:
+        """Advance to ``time`` under the previous command, then take this one."""
+        state = self.advance(time)
+        p = np.asarray(positions, dtype=float).ravel()
+        v = np.asarray(velocities, dtype=float).ravel()
+        if p.size != self._adr.size or v.size != self._adr.size or \
+                not (np.all(np.isfinite(p)) and np.all(np.isfinite(v))):
+            raise GaitError(f'a command needs {self._adr.size} finite positions and '
+                            'velocities.')
+        self._cmd = (float(time), p, v)
+        return state
+
+    def advance(self, time: float) -> PhysicsState:
+        """Step until the simulated time reaches ``time`` (not past it by a step)."""
+        mj, data, mujoco = self.physics.model, self.data, self._mujoco
+        t0, p, v = self._cmd
+        dt = self.physics.timestep
+        n = math.floor((float(time) - data.time) / dt + 1e-9)
+        stride = max(1, int(0.01 / dt))
+        for i in range(1, n + 1):
+            tc = data.time - t0
+            data.ctrl[self._p] = (p + v * tc)[self._k]
+            data.ctrl[self._v] = v[self._k]
+            mujoco.mj_step(mj, data)
+            if i % stride == 0 or i == n:
+                self._read_fiber()
+        if not np.all(np.isfinite(data.qpos)):
+            raise GaitError(f'the MuJoCo simulation of {self.model.system_id} diverged at '
+                            f't = {data.time:.4g} s.')
+        return self.state()
+
+    def _read_fiber(self) -> None:
+        c = _fiber_coords(self.physics, _fiber_matrix(self.physics, self.data,
+                                                      self.data.qpos[self._adr]),
+                          self.model.group)
+        if not self._angles:
+            self._g = c
+        else:
+            d = c - self._g_raw
+            for i in self._angles:
+                d[i] = (d[i] + math.pi) % (2 * math.pi) - math.pi
+            self._g = self._g + d
+        self._g_raw = c
+
+    def state(self) -> PhysicsState:
+        """Return the current state."""
+        return PhysicsState(float(self.data.time), np.array(self.data.qpos[self._adr]),
+                            np.array(self.data.qvel[self._dof]), self._g.copy())
+
+    def snapshot(self) -> tuple[Any, ...]:
+        """Return everything needed to rewind to now."""
+        mujoco = self._mujoco
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        buf = np.empty(mujoco.mj_stateSize(self.physics.model, spec))
+        mujoco.mj_getState(self.physics.model, self.data, buf, spec)
+        return buf, self._cmd, self._g.copy(), self._g_raw.copy()
+
+    def restore(self, mark: tuple[Any, ...]) -> None:
+        """Rewind to a :meth:`snapshot`."""
+        mujoco = self._mujoco
+        buf, self._cmd, g, g_raw = mark
+        mujoco.mj_setState(self.physics.model, self.data, buf,
+                           mujoco.mjtState.mjSTATE_INTEGRATION)
+        mujoco.mj_forward(self.physics.model, self.data)
+        self._g, self._g_raw = g.copy(), g_raw.copy()

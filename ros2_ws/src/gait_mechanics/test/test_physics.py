@@ -211,3 +211,33 @@ def test_kinematic_snake_approaches_no_slip_as_friction_rises_and_speed_falls() 
     slippery, grippy, slow = err(1.0, T), err(10.0, T), err(10.0, 5 * T)
     assert grippy < slippery / 3
     assert slow < grippy / 2
+
+
+def test_twin_driven_by_100_hz_commands_moves_as_run_physics() -> None:
+    """The command-driven twin (the mock bridge's backend) against the direct run."""
+    gait = get_gait('trikke', 'phi1')
+    direct = physics.run_physics('trikke', gait, 1)
+    # the twin starts with its joints at rest (r_dot(0) = 1 rad/s here; the direct run starts
+    # moving with it) and follows 100 Hz commands by a first-order hold
+    twin = physics.PhysicsTwin('trikke', gait.r(0.0))
+    assert twin.state().g.tolist() == [0.0, 0.0, 0.0]
+    period = float(gait.period)
+    mark = None
+    for t in np.arange(0.0, period + 1e-9, 0.01):
+        twin.command(float(t), gait.r(float(t)), gait.r_dot(float(t)))
+        if mark is None and t >= period / 2:
+            mark = twin.snapshot()
+            half = twin.state()
+    end = twin.advance(period)
+    assert abs(end.time - period) <= 1e-3
+    assert np.max(np.abs(end.r - gait.r(period))) < 1e-2
+    # x moves -0.61 m; the start at rest and the hold cost 0.003 m
+    np.testing.assert_allclose(end.g, direct.net, atol=0.01)
+    # rewinding to the snapshot and replaying the same commands gives the same state
+    twin.restore(mark)
+    np.testing.assert_array_equal(twin.state().g, half.g)
+    for t in np.arange(0.0, period + 1e-9, 0.01):
+        if t > half.time:
+            twin.command(float(t), gait.r(float(t)), gait.r_dot(float(t)))
+    again = twin.advance(period)
+    np.testing.assert_allclose(again.g, end.g, atol=1e-12)

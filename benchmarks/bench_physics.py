@@ -59,7 +59,8 @@ def agreement_table(quick: bool) -> None:
             T0 = float(spec.gait.period)
             for friction in ((10.0,) if floating else (1.0, 10.0)):
                 for slow in (1.0, 5.0):
-                    res = run_physics(sid, spec.gait, 1, friction=friction, period=slow * T0)
+                    res = run_physics(sid, spec.gait, 1, friction=friction, period=slow * T0,
+                                      parameter_set=spec.parameter_set)
                     diff = float(np.max(np.abs(res.net - res.predicted)))
                     size = float(np.max(np.abs(res.predicted)))
                     mu = '-' if floating else f'{friction:g}'

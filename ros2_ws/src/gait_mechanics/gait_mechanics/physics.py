@@ -339,7 +339,7 @@ def build_physics_model(system: Any, params: Mapping[str, float] | None = None,
                         parameter_set: str | None = None, *, friction: float = 10.0,
                         timestep: float = 1e-3, servo_bandwidth: float | None = None,
                         wheel_radius: float | None = None,
-                        wheel_mass_ratio: float = 1e-3,
+                        wheel_mass_ratio: float = 1e-5,
                         noslip_iterations: int = 20) -> PhysicsModel:
     """
     Generate and compile the MuJoCo model of a catalog system (module docstring).

@@ -379,6 +379,13 @@ def build_physics_model(system: Any, params: Mapping[str, float] | None = None,
     wheel_radius = _check_positive(wheel_radius, 'wheel_radius')
     total_mass = sum(b.mass for b in bodies)
     root_p0, root_R0 = bodies[root].pose(r0)
+    if desc.group != 'SE(2)':
+        # the bearing (SO(2)) or the pivot (SO(3)) is on the root: it must not move with r
+        for r in _samples(m, np.random.default_rng(11)):
+            p, R = bodies[root].pose(r)
+            if not (np.allclose(p, root_p0, atol=_TOL) and np.allclose(R, root_R0, atol=_TOL)):
+                raise ModelError(f'system {system_id}: MuJoCo cannot build it: no body is '
+                                 f'fixed to the {desc.group} fiber frame to carry the pivot.')
 
     # the wheels: on the body they move with
     wheel_parent: list[tuple[int, np.ndarray, np.ndarray]] = []

@@ -241,3 +241,14 @@ def test_twin_driven_by_100_hz_commands_moves_as_run_physics() -> None:
             twin.command(float(t), gait.r(float(t)), gait.r_dot(float(t)))
     again = twin.advance(period)
     np.testing.assert_allclose(again.g, end.g, atol=1e-12)
+
+
+def test_a_pivot_needs_a_body_fixed_to_the_fiber_frame() -> None:
+    a = symbol('alpha1')
+    swinging = SystemDescription(
+        id='pivoting_snake', title='no fixed body', section='-', group='SO(2)', base=(a,),
+        parameters=(Parameter('m', 1.0),),
+        bodies=(Body('a', symbol('m'), 1, (sp.cos(a), sp.sin(a)), a),
+                Body('b', symbol('m'), 1, (2 * sp.cos(a), 2 * sp.sin(a)), a)))
+    with pytest.raises(ModelError, match='no body is fixed to the SO\\(2\\) fiber frame'):
+        physics.build_physics_model(swinging)

@@ -140,8 +140,8 @@ class _Placement:
     inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
 
 
-def _placements(desc: Any, values: Mapping[str, float]) -> tuple[list[_Placement],
-                                                                   list[_Placement]]:
+def _placements(desc: Any, values: Mapping[str, float]
+                ) -> tuple[list[_Placement], list[_Placement]]:
     """Lambdify every body and wheel of ``desc`` with the parameter values substituted."""
     import sympy as sp
 
@@ -704,8 +704,7 @@ def run_physics(system_id: str, gait: Any, cycles: int = 1, *,
                 physics: PhysicsModel | None = None,
                 servo_bandwidth: float | None = None) -> PhysicsResult:
     """
-    Run ``cycles`` cycles of ``gait`` in MuJoCo from g = e; return the net motion and the
-    reduced prediction beside it.
+    Run ``cycles`` cycles of ``gait`` in MuJoCo from g = e, beside the reduced prediction.
 
     The start is the gait's r(0) with r_dot(0) and the body velocity of rest, xi = -A r_dot
     (eq. 5.9 with rho = 0), as :func:`gait_mechanics.simulate.simulate` starts.
@@ -876,7 +875,7 @@ class PhysicsTwin:
 
     @property
     def time(self) -> float:
-        """Simulated seconds since the start."""
+        """Return the simulated seconds since the start."""
         return float(self.data.time)
 
     def command(self, time: float, positions: Sequence[float],

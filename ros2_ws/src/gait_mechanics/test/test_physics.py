@@ -169,8 +169,8 @@ def test_cli_json_keys_and_prediction(capsys: pytest.CaptureFixture[str], tmp_pa
     (['--friction', '-1'], 'friction must be a positive finite number'),
     (['--timestep', '0'], 'timestep must be a positive finite number'),
 ])
-def test_cli_bad_configuration_exits_2_with_one_line(capsys: pytest.CaptureFixture[str],
-                                                      argv: list[str], message: str) -> None:
+def test_cli_bad_configuration_exits_2_with_one_line(
+        capsys: pytest.CaptureFixture[str], argv: list[str], message: str) -> None:
     assert main(['physics', 'kinematic_snake', 'phi1', *argv]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith('error: ') and message in err and '\n' not in err

@@ -1,6 +1,7 @@
 """
-``gaitplan physics SYSTEM GAIT --cycles N [--friction MU] [--period S] [--json]``: the gait in
-MuJoCo, beside the reduced prediction.
+``gaitplan physics SYSTEM GAIT [--cycles N] [--friction MU] [--period S] [--json]``.
+
+The gait in MuJoCo, beside the reduced prediction.
 
 The MuJoCo model is generated from the system description (:mod:`gait_mechanics.physics`:
 bodies, hinges, wheels as rolling bodies with friction, servo-driven shape joints); it starts

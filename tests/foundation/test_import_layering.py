@@ -46,7 +46,7 @@ COMMON_MAY_USE = {'gait_mechanics', 'gait_mechanics.catalog', 'gait_mechanics.er
 LIGHT_MECHANICS = {'gait_mechanics', 'gait_mechanics.errors', 'gait_mechanics.lie',
                    'gait_mechanics.interpolation', 'gait_mechanics.poses'}
 #: Third-party modules the mechanics core may import (besides the standard library).
-MECHANICS_THIRD_PARTY = {'numpy', 'scipy', 'sympy', 'matplotlib', 'yaml'}
+MECHANICS_THIRD_PARTY = {'numpy', 'scipy', 'sympy', 'matplotlib', 'yaml', 'mujoco'}
 
 
 @dataclass(frozen=True)

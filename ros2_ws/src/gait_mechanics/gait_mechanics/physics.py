@@ -364,6 +364,11 @@ def build_physics_model(system: Any, params: Mapping[str, float] | None = None,
         raise GaitError(f'timestep must be at most 0.01 s, got {timestep!r}.')
     desc = get_description(system) if isinstance(system, str) else system
     system_id = desc.id
+    if desc.drag:
+        raise ModelError(f'system {system_id}: MuJoCo cannot build it: it is a viscous '
+                         '(drag-dominated, inertia-free) system, and MuJoCo has no '
+                         'resistive-force model of slender links (its fluid model is drag '
+                         'on ellipsoids with inertia).')
     values = desc.resolve_parameters(params, parameter_set)
     mujoco = import_mujoco()
     bodies, wheels = _placements(desc, values)

@@ -50,7 +50,17 @@ def _description_pose(desc: SystemDescription, name: str, r: np.ndarray,
     raise KeyError(name)
 
 
-@pytest.mark.parametrize('system_id', SYSTEM_IDS)
+#: The catalog systems MuJoCo can build (the viscous swimmers have no resistive-force model).
+BUILDABLE = tuple(s for s in SYSTEM_IDS if not get_description(s).drag)
+
+
+def test_a_viscous_system_is_refused_naming_the_missing_drag_model() -> None:
+    with pytest.raises(ModelError, match='purcell_swimmer: MuJoCo cannot build it: it is a '
+                       'viscous'):
+        physics.build_physics_model('purcell_swimmer')
+
+
+@pytest.mark.parametrize('system_id', BUILDABLE)
 def test_generated_kinematics_place_every_body_and_wheel_where_the_description_does(
         system_id: str) -> None:
     desc = get_description(system_id)

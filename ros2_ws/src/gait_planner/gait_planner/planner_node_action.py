@@ -368,8 +368,10 @@ class ExecuteGaitServer:
 
     # --- feedback and heartbeat ---------------------------------------------------------
     def _publish_feedback(self, handle: Any, feedback: ExecuteGait.Feedback) -> None:
-        handle.publish_feedback(feedback)
+        # Published under the lock the heartbeat holds, so a repeat of an older feedback can
+        # never go out after a newer one (the client's last feedback is the goal's last).
         with self._active_lock:
+            handle.publish_feedback(feedback)
             entry = self._active.get(bytes(handle.goal_id.uuid))
             if entry is not None:
                 entry[1], entry[2] = time.monotonic(), feedback
@@ -378,11 +380,11 @@ class ExecuteGaitServer:
         """Repeat the last feedback of every active goal that sent none for a while."""
         now = time.monotonic()
         with self._active_lock:
-            due = [(h, fb) for h, last, fb in self._active.values()
-                   if now - last >= HEARTBEAT_PERIOD]
-        for handle, feedback in due:
-            if handle.is_active:
-                self._publish_feedback(handle, feedback)
+            for entry in self._active.values():
+                handle, last, feedback = entry
+                if now - last >= HEARTBEAT_PERIOD and handle.is_active:
+                    handle.publish_feedback(feedback)
+                    entry[1] = now
 
     def _hold(self, follow: _Follow | None) -> str:
         """Cancel ``follow`` if it still runs (the robot holds); say so ('' if not)."""

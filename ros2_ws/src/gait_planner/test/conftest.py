@@ -17,5 +17,5 @@ import pytest
 
 @pytest.fixture(scope='session', autouse=True)
 def session_model_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    """The session's own model cache, seeded from the warm one (gait_mechanics.testing)."""
+    """Give the session its own model cache, seeded from the warm one (gait_mechanics.testing)."""
     yield from session_cache(tmp_path_factory.mktemp('gait_planner_cache'))

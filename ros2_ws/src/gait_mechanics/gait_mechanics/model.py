@@ -158,6 +158,21 @@ class CompiledModel:
         """Return True where ``|singular_value(r)| <= tol``."""
         return np.abs(self.singular_value(r)) <= tol
 
+    def singular_value_jacobian(self, r: object) -> np.ndarray:
+        """
+        Return d singular_value / dr, shape (m, ...) (from the generated d det S/dr and d norm2/dr).
+
+        Valid off the zero rows of S (where the singular value itself is defined as 0).
+        """
+        parts, shape = self._call('singular_parts', r)
+        jac, _ = self._call('singular_jac', r)
+        den, norm2 = parts[0], parts[1]
+        jac = jac.reshape((2, self.m) + shape)
+        with np.errstate(all='ignore'):
+            safe = np.where(norm2 > 0, norm2, 1.0)
+            out = jac[0] / np.sqrt(safe) - 0.5 * den * jac[1] / safe ** 1.5
+        return np.where(norm2 > 0, out, 0.0)
+
     # -- the reduced equations ------------------------------------------------------------
     def A(self, r: object, *, on_singular: str = 'raise',
           tol: float = _DEFAULT_TOL) -> np.ndarray:
@@ -263,6 +278,37 @@ class CompiledModel:
                 rho_arr = np.broadcast_to(rho_arr, (self.l - self.k, *Gb.shape[2:]))
             xi = xi + np.einsum('ij...,j...->i...', Gb, rho_arr)
         return xi
+
+    # -- shape derivatives (codegen's jacobian_exprs; the derivative index comes last) ------
+    def A_jacobian(self, r: object, *, on_singular: str = 'raise',
+                   tol: float = _DEFAULT_TOL) -> np.ndarray:
+        """Return ``dA^i_j/dr_p`` of the local connection, shape (l, m, m, ...)."""
+        return self._rational('A_jac_parts', (self.l, self.m, self.m), r, on_singular, tol)
+
+    def Gamma_bar_jacobian(self, r: object, *, on_singular: str = 'raise',
+                           tol: float = _DEFAULT_TOL) -> np.ndarray | None:
+        """Return ``d Gamma_bar/dr_p`` (eq. 5.9), shape (l, l-k, m, ...), or None."""
+        if not self._has('Gamma_bar_jac'):
+            return None
+        return self._plain('Gamma_bar_jac', r, on_singular, tol)[:, None]
+
+    def Sigma_jacobian(self, r: object, *, on_singular: str = 'raise',
+                       tol: float = _DEFAULT_TOL) -> np.ndarray | None:
+        """Return ``d Sigma_jk/dr_p`` (eq. 5.8), shape (l-k, m, m, m, ...), or None."""
+        if not self._has('Sigma_jac'):
+            return None
+        return self._plain('Sigma_jac', r, on_singular, tol)[None]
+
+    def momentum_residual_jacobian(self, r: object, *, on_singular: str = 'raise',
+                                   tol: float = _DEFAULT_TOL) -> np.ndarray | None:
+        """Return ``d c_j/dr_p`` of :meth:`momentum_residual`, (l-k, m, m, ...), or None."""
+        if not self._has('momentum_residual_jac'):
+            return None
+        return self._plain('momentum_residual_jac', r, on_singular, tol)[None]
+
+    def mass_matrix_jacobian(self, r: object) -> np.ndarray:
+        """Return the shape derivative of :meth:`mass_matrix`, shape (l+m, l+m, m, ...)."""
+        return self._call('mass_matrix_jac', r)[0]
 
     def momentum_residual(self, r: object, *, on_singular: str = 'raise',
                           tol: float = _DEFAULT_TOL) -> np.ndarray | None:

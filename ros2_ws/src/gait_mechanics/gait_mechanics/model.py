@@ -160,14 +160,14 @@ class CompiledModel:
 
     def singular_value_jacobian(self, r: object) -> np.ndarray:
         """
-        Return d singular_value / dr, shape (m, ...) (from the generated d det S/dr and d norm2/dr).
+        Return d singular_value / dr, shape (m, ...) (generated d det S/dr, d norm2/dr).
 
         Valid off the zero rows of S (where the singular value itself is defined as 0).
         """
         parts, shape = self._call('singular_parts', r)
         jac, _ = self._call('singular_jac', r)
         den, norm2 = parts[0], parts[1]
-        jac = jac.reshape((2, self.m) + shape)
+        jac = jac.reshape((2, self.m, *shape))
         with np.errstate(all='ignore'):
             safe = np.where(norm2 > 0, norm2, 1.0)
             out = jac[0] / np.sqrt(safe) - 0.5 * den * jac[1] / safe ** 1.5

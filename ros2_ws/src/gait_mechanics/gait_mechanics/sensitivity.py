@@ -93,7 +93,7 @@ class FourierLayout:
         """
         r = np.asarray(r, dtype=float)
         J = r.shape[1]
-        if J <= 2 * self.order:
+        if 2 * self.order >= J:
             raise GaitError(f'need more than {2 * self.order} samples to project, got {J}.')
         F = np.fft.rfft(r, axis=1) / J
         n = self.order
@@ -267,7 +267,8 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
         a_t = np.einsum('jn,jkn,kn->n', rd, Sig, rd, optimize=True)
         dSig_c = np.einsum('jkpn,pPn->jkPn', dSig, drdc, optimize=True)
         da_t = (np.einsum('jn,jkPn,kn->Pn', rd, dSig_c, rd, optimize=True)
-                + np.einsum('jPn,jkn,kn->Pn', drddc, Sig + np.swapaxes(Sig, 0, 1), rd, optimize=True))
+                + np.einsum('jPn,jkn,kn->Pn', drddc, Sig + np.swapaxes(Sig, 0, 1), rd,
+                            optimize=True))
         if 'c' in ev:
             b_t = np.einsum('jn,jn->n', ev['c'], rd)
             db_t = (np.einsum('jpn,pPn,jn->Pn', ev['dc'], drdc, rd, optimize=True)

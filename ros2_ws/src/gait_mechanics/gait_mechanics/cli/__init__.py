@@ -2,7 +2,8 @@
 gaitplan: the command line of the mechanics core (no ROS needed).
 
 Verbs: ``systems`` (the catalog), ``inspect`` (the reduced equations of a system at a shape),
-and the gait verbs (``gaits``, ``simulate``, ``plot``, ``figures``).  Each verb lives in its
+and the gait verbs (``gaits``, ``simulate``, ``plot``, ``figures``,
+``optimize``).  Each verb lives in its
 own module of this package, which exposes ``register(subparsers)``; the module adds its
 sub-parser and sets ``func`` to a callable taking the parsed arguments and returning the exit
 code.  Usage errors exit with code 2 and a one-line message.
@@ -19,10 +20,10 @@ __all__ = ['COMMAND_MODULES', 'DASH_VALUE_OPTIONS', 'build_parser', 'main']
 
 #: Modules of this package that define verbs, in the order ``gaitplan --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = ('systems', 'inspect', 'gaits', 'simulate', 'plot', 'figures',
-                                    'cache')
+                                    'cache', 'optimize')
 
 #: Options whose value may start with '-' (a negative number), e.g. ``--at -0.5,1``.
-DASH_VALUE_OPTIONS = ('--at', '--expr', '--offset', '--phase')
+DASH_VALUE_OPTIONS = ('--at', '--expr', '--offset', '--phase', '--direction')
 
 
 def build_parser() -> argparse.ArgumentParser:

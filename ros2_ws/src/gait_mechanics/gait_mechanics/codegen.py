@@ -103,8 +103,8 @@ def jacobian_exprs(model: ReducedModel, den: sp.Expr, norm2: sp.Expr
     ``J = dN/dr_p * d - N * dd/dr_p`` for ``A = N / d`` (the quotient rule on the numerator
     and denominator ``den`` the compiled A uses, so no simplification is needed); the others
     are the plain derivatives with the derivative index last: ``singular_jac``
-    (d den/dr, d norm2/dr), ``mass_matrix_jac`` (l+m, l+m, m), ``Gamma_bar_jac`` (l, m), ``Sigma_jac`` (m, m, m)
-    and ``momentum_residual_jac`` (m, m).
+    (d den/dr, d norm2/dr), ``mass_matrix_jac`` (l+m, l+m, m), ``Gamma_bar_jac`` (l, m),
+    ``Sigma_jac`` (m, m, m) and ``momentum_residual_jac`` (m, m).
     """
     lfib, m = model.l, model.m
     r = model.base

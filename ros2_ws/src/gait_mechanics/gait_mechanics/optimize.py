@@ -42,6 +42,8 @@ OBJECTIVES = ('displacement', 'efficiency', 'speed')
 TWO_PI = 2.0 * math.pi
 #: Phases at which joint limits and the singular margin are imposed.
 CONSTRAINT_SAMPLES = 64
+#: What objective and constraints report at a trial point on the singular set.
+_POISON = 1e12
 
 
 def parse_direction(fiber_coordinates: Sequence[str], text: str | Sequence[float]
@@ -175,7 +177,7 @@ class Problem:
     steps: int = 128
     length_bound: float | None = None
     limits: tuple[tuple[float, float], ...] | None = None
-    margin: float = 1e-2
+    margin: float = 5e-2
     singular_sign: float = 1.0
     #: factor of the objective handed to scipy (SLSQP's first step is about |scale * grad|).
     scale: float = 1.0
@@ -198,16 +200,35 @@ class Problem:
         self.sample_basis, _ = self.layout.basis(s)        # (2N+1, S)
 
     # -- evaluation ----------------------------------------------------------------------
-    def evaluate(self, c: np.ndarray) -> NetMotion:
-        """Return the (cached) net motion of the coefficients c."""
+    def evaluate(self, c: np.ndarray) -> NetMotion | None:
+        """
+        Return the (cached) net motion of the coefficients c.
+
+        None when the gait reaches the singular set between the constraint samples (a trial
+        point of the line search): the objective and constraints then report a point far
+        worse than any feasible one, so the line search steps back.
+        """
         key = np.asarray(c, dtype=float).tobytes()
         if self._last is None or self._last[0] != key:
-            self._last = (key, net_motion(self.model, self.layout, c, period=self.period,
-                                          steps=self.steps, metric=self.metric))
+            try:
+                nm: NetMotion | None = net_motion(self.model, self.layout, c,
+                                                  period=self.period, steps=self.steps,
+                                                  metric=self.metric)
+            except ModelError:
+                nm = None
+            self._last = (key, nm)
         return self._last[1]
 
-    def value(self, nm: NetMotion) -> tuple[float, np.ndarray]:
+    def _required(self, c: np.ndarray) -> NetMotion:
+        nm = self.evaluate(c)
+        if nm is None:
+            raise GaitError(f'{self.model.system_id}: the gait reaches the singular set.')
+        return nm
+
+    def value(self, nm: NetMotion | None) -> tuple[float, np.ndarray]:
         """Return the objective to maximise and its gradient."""
+        if nm is None:
+            return -_POISON, np.zeros(self.layout.size)
         disp = float(self.direction @ nm.net)
         grad = self.direction @ nm.net_jac
         if self.objective == 'efficiency':
@@ -224,15 +245,18 @@ class Problem:
     def grad(self, c: np.ndarray) -> np.ndarray:
         """Return the exact gradient of :meth:`f`."""
         self.njev += 1
-        return -self.scale * self.value(self.evaluate(c))[1]
+        return -self.scale * self.value(self._required(c))[1]
 
     def eq(self, c: np.ndarray) -> np.ndarray:
         """Return the motion orthogonal to the direction (held to zero)."""
-        return self.complement @ self.evaluate(c).net
+        nm = self.evaluate(c)
+        if nm is None:
+            return np.full(self.complement.shape[0], _POISON)
+        return self.complement @ nm.net
 
     def eq_jac(self, c: np.ndarray) -> np.ndarray:
         """Return d eq / dc."""
-        return self.complement @ self.evaluate(c).net_jac
+        return self.complement @ self._required(c).net_jac
 
     def _shapes(self, c: np.ndarray) -> np.ndarray:
         return np.asarray(c, dtype=float).reshape(self.layout.m, -1) @ self.sample_basis
@@ -249,7 +273,8 @@ class Problem:
         """Return the inequality constraints (all >= 0)."""
         parts = []
         if self.length_bound is not None:
-            parts.append(np.array([self.length_bound - self.evaluate(c).length]))
+            nm = self.evaluate(c)
+            parts.append(np.array([self.length_bound - (_POISON if nm is None else nm.length)]))
         r = self._shapes(c)
         if self.limits is not None:
             for i, (lo, hi) in enumerate(self.limits):
@@ -266,7 +291,7 @@ class Problem:
         """Return d ineq / dc."""
         parts = []
         if self.length_bound is not None:
-            parts.append(-self.evaluate(c).length_grad[None])
+            parts.append(-self._required(c).length_grad[None])
         L = self._limit_jac()
         if self.limits is not None:
             for i, (lo, hi) in enumerate(self.limits):
@@ -369,7 +394,7 @@ class OptimizationResult:
 def build_problem(model: Any, direction: np.ndarray, start_c: np.ndarray, layout: FourierLayout,
                   *, objective: str = 'displacement', metric: str = 'kinetic',
                   period: float = TWO_PI, steps: int = 128, length: float | None = None,
-                  start_length: float | None = None, margin: float = 1e-2) -> Problem:
+                  start_length: float | None = None, margin: float = 5e-2) -> Problem:
     """Return the :class:`Problem` (length bound: ``length``, else the start's length)."""
     s = np.linspace(0.0, TWO_PI, CONSTRAINT_SAMPLES, endpoint=False)
     r0, _ = layout.curve(start_c, s)
@@ -378,9 +403,34 @@ def build_problem(model: Any, direction: np.ndarray, start_c: np.ndarray, layout
     if length is not None and not (math.isfinite(length) and length > 0):
         raise GaitError(f'length must be a positive number, got {length!r}.')
     bound = length if length is not None else start_length
-    return Problem(model=model, layout=layout, direction=direction, objective=objective,
+    prob = Problem(model=model, layout=layout, direction=direction, objective=objective,
                    metric=metric, period=period, steps=steps, length_bound=bound,
                    limits=model.joint_limits, margin=margin, singular_sign=sign)
+    prob.complement = _moving_complement(prob, start_c)
+    return prob
+
+
+def _moving_complement(prob: Problem, c0: np.ndarray, rtol: float = 1e-9) -> np.ndarray:
+    """
+    Return the rows of the complement along which the net motion can change at c0.
+
+    Some systems cannot move in some directions at all (the floating snakes conserve a zero
+    momentum: x and y stay 0 for every gait); holding those to zero would give SLSQP an
+    equality constraint with a zero Jacobian. The complement is rotated onto the singular
+    vectors of ``complement @ d net/dc`` and the rows with singular value below
+    ``rtol * |d net/dc|`` are dropped when the motion along them is zero as well.
+    """
+    nm = prob._required(c0)
+    Jc = prob.complement @ nm.net_jac
+    if Jc.shape[0] == 0:
+        return prob.complement
+    U, S, _ = np.linalg.svd(Jc, full_matrices=True)
+    S = np.concatenate([S, np.zeros(Jc.shape[0] - S.size)])
+    rows = U.T @ prob.complement
+    scale = max(float(np.linalg.norm(nm.net_jac)), 1e-300)
+    values = rows @ nm.net
+    keep = (S > rtol * scale) | (np.abs(values) > rtol * max(1.0, float(np.abs(nm.net).max())))
+    return rows[keep]
 
 
 def optimize(system: str, direction: str | Sequence[float], *, objective: str = 'displacement',
@@ -388,7 +438,7 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
              start_coefficients_: np.ndarray | None = None, period: float = TWO_PI,
              coordinates: str = 'body', params: Mapping[str, float] | None = None,
              parameter_set: str | None = None, metric: str = 'kinetic', steps: int = 128,
-             margin: float = 1e-2, tol: float = 1e-10, maxiter: int = 300,
+             margin: float = 5e-2, tol: float = 1e-10, maxiter: int = 300,
              gradients: str = 'exact', step: float = 0.05,
              progress: Callable[[str], None] | None = None) -> OptimizationResult:
     """
@@ -446,14 +496,14 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
     prob = build_problem(model, dvec, c0, layout, objective=objective, metric=metric,
                          period=period, steps=steps, length=length, start_length=start_len,
                          margin=margin)
-    start_value, g0 = prob.value(prob.evaluate(c0))
+    start_value, g0 = prob.value(prob._required(c0))
     prob.scale = step / max(float(np.linalg.norm(g0)), 1e-12)
     it = [0]
 
     def callback(xk: np.ndarray, *_: Any) -> None:
         it[0] += 1
-        if progress is not None:
-            nm = prob.evaluate(xk)
+        nm = prob.evaluate(xk)
+        if progress is not None and nm is not None:
             progress(f'iteration {it[0]}: {objective} {prob.value(nm)[0]:.6g}, net '
                      f'{np.round(nm.net, 6).tolist()}, length {nm.length:.4g}')
 
@@ -464,7 +514,7 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
     c = np.asarray(res.x, dtype=float)
     nfev, njev = prob.nfev, prob.njev
     kkt, viol = prob.kkt(c)
-    nm = prob.evaluate(c)
+    nm = prob._required(c)
     value = prob.value(nm)[0]
     gait = fourier_gait(layout, c, period=period)
     net = simulate(model, gait).net                 # the exact net motion, re-checked

@@ -86,8 +86,8 @@ def register(subparsers: Any) -> None:
                         help="body frame of the net motion (only the thesis' 'body')")
     parser.add_argument('--metric', choices=('kinetic', 'euclidean'), default='kinetic',
                         help='shape metric of the gait length (default kinetic)')
-    parser.add_argument('--margin', type=float, default=1e-2, metavar='M',
-                        help='minimum |singular value| along the gait (default 0.01)')
+    parser.add_argument('--margin', type=float, default=5e-2, metavar='M',
+                        help='minimum |singular value| along the gait (default 0.05)')
     parser.add_argument('--out', default=None, metavar='FILE', help='write the JSON object here')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     parser.set_defaults(func=_run)

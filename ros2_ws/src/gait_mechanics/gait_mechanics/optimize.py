@@ -424,12 +424,12 @@ def _moving_complement(prob: Problem, c0: np.ndarray, rtol: float = 1e-9) -> np.
     Jc = prob.complement @ nm.net_jac
     if Jc.shape[0] == 0:
         return prob.complement
-    U, S, _ = np.linalg.svd(Jc, full_matrices=True)
-    S = np.concatenate([S, np.zeros(Jc.shape[0] - S.size)])
+    U, sv, _ = np.linalg.svd(Jc, full_matrices=True)
+    sv = np.concatenate([sv, np.zeros(Jc.shape[0] - sv.size)])
     rows = U.T @ prob.complement
     scale = max(float(np.linalg.norm(nm.net_jac)), 1e-300)
     values = rows @ nm.net
-    keep = (S > rtol * scale) | (np.abs(values) > rtol * max(1.0, float(np.abs(nm.net).max())))
+    keep = (sv > rtol * scale) | (np.abs(values) > rtol * max(1.0, float(np.abs(nm.net).max())))
     return rows[keep]
 
 

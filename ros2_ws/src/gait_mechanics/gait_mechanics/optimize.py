@@ -352,6 +352,8 @@ class OptimizationResult:
     objective: str
     value: float
     net: tuple[float, ...]
+    #: max |net (Magnus, adaptive) - net of the fixed-step objective| at the optimum.
+    discretisation_error: float
     length: float
     metric: str
     expressions: tuple[str, ...]
@@ -377,7 +379,8 @@ class OptimizationResult:
         return {
             'system': self.system, 'direction': self.direction,
             'direction_vector': list(self.direction_vector), 'objective': self.objective,
-            'value': self.value, 'net': list(self.net), 'length': self.length,
+            'value': self.value, 'net': list(self.net),
+            'discretisation_error': self.discretisation_error, 'length': self.length,
             'metric': self.metric, 'expressions': list(self.expressions),
             'coefficients': list(self.coefficients), 'order': self.order,
             'period': self.period, 'kkt_residual': self.kkt_residual,
@@ -521,6 +524,7 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
     return OptimizationResult(
         system=system, direction=dlabel, direction_vector=tuple(float(v) for v in dvec),
         objective=objective, value=float(value), net=tuple(float(v) for v in net),
+        discretisation_error=float(np.max(np.abs(np.asarray(net) - nm.net))),
         length=float(nm.length), metric=metric,
         expressions=tuple(expressions(layout, c)), coefficients=tuple(float(v) for v in c),
         order=order, period=float(period), kkt_residual=float(kkt),

@@ -42,7 +42,7 @@ def _run(args: argparse.Namespace) -> int:
                       period=args.period if args.period is not None else 2 * math.pi,
                       coordinates=args.coordinates, params=parse_params(args.param) or None,
                       parameter_set=args.parameter_set, metric=args.metric,
-                      margin=args.margin, progress=progress)
+                      margin=args.margin, steps=args.steps, progress=progress)
     obj = result.to_json()
     if args.out is not None:
         try:
@@ -56,7 +56,8 @@ def _run(args: argparse.Namespace) -> int:
     net = ', '.join(f'{c}={v:+.6g}' for c, v in zip(coords, result.net, strict=True))
     print(f'{result.system} {result.objective} along {result.direction}: {result.value:.6g} '
           f'(start {result.start}: {result.start_value:.6g})')
-    print(f'  net    {net}')
+    print(f'  net    {net} (objective integration differs by '
+          f'{result.discretisation_error:.1e})')
     print(f'  length {result.length:.6g} ({result.metric}; bound {result.length_bound})')
     print(f'  kkt residual {result.kkt_residual:.2e}, {result.iterations} iterations, '
           f'{result.seconds:.1f} s, {result.message}')
@@ -88,6 +89,8 @@ def register(subparsers: Any) -> None:
                         help='shape metric of the gait length (default kinetic)')
     parser.add_argument('--margin', type=float, default=5e-2, metavar='M',
                         help='minimum |singular value| along the gait (default 0.05)')
+    parser.add_argument('--steps', type=int, default=128, metavar='K',
+                        help='Runge-Kutta steps per cycle of the objective (default 128)')
     parser.add_argument('--out', default=None, metavar='FILE', help='write the JSON object here')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     parser.set_defaults(func=_run)

@@ -20,12 +20,15 @@ from gait_mechanics.sensitivity import FourierLayout, net_motion
 from gait_mechanics.simulate import simulate
 
 SYSTEMS = available_system_ids()
+#: (system, parameter set): every system at its defaults, and the Chapter 8 robot, whose f is
+#: not an integrating factor (rho_dot has the (c . r_dot) rho term).
+CASES = [(sid, None) for sid in SYSTEMS] + [('vi_snakeboard', 'ch8_robot')]
 
 
-def _start(sid: str, order: int, seed: int = 3) -> tuple[object, FourierLayout, np.ndarray,
-                                                        float]:
+def _start(sid: str, order: int, seed: int = 3, parameter_set: str | None = None
+           ) -> tuple[object, FourierLayout, np.ndarray, float]:
     """A perturbed Fourier projection of the system's first library gait (regular shapes)."""
-    model = load_model(sid)
+    model = load_model(sid, parameter_set=parameter_set)
     layout = FourierLayout(model.m, order)
     gait = library_gaits(sid)[0].gait
     s = np.linspace(0.0, 2 * np.pi, 128, endpoint=False)
@@ -40,10 +43,12 @@ def _fourier_gait(layout: FourierLayout, c: np.ndarray, period: float) -> Fourie
                        period=period)
 
 
-@pytest.mark.parametrize('sid', SYSTEMS)
-def test_gradient_matches_central_differences(sid: str) -> None:
+@pytest.mark.parametrize(('sid', 'parameter_set'), CASES)
+def test_gradient_matches_central_differences(sid: str, parameter_set: str | None) -> None:
     """Directional derivatives along random directions (all coefficients at once)."""
-    model, layout, c, period = _start(sid, order=2)
+    model, layout, c, period = _start(sid, order=2, parameter_set=parameter_set)
+    if parameter_set == 'ch8_robot':
+        assert model.integrating_factor_exact is False
     rng = np.random.default_rng(7)
     eps = 1e-5
     for metric in ('kinetic', 'euclidean'):
@@ -61,9 +66,9 @@ def test_gradient_matches_central_differences(sid: str) -> None:
             assert err_len < 1e-6, (sid, metric, err_len)
 
 
-@pytest.mark.parametrize('sid', SYSTEMS)
-def test_net_motion_matches_the_magnus_simulation(sid: str) -> None:
-    model, layout, c, period = _start(sid, order=3)
+@pytest.mark.parametrize(('sid', 'parameter_set'), CASES)
+def test_net_motion_matches_the_magnus_simulation(sid: str, parameter_set: str | None) -> None:
+    model, layout, c, period = _start(sid, order=3, parameter_set=parameter_set)
     nm = net_motion(model, layout, c, period=period, steps=256)
     res = simulate(model, _fourier_gait(layout, c, period))
     scale = max(1.0, float(np.max(np.abs(res.net))))

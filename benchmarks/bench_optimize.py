@@ -63,7 +63,7 @@ def run(system: str, gait: str, direction: str, order: int, tol: float, maxiter:
                    options={'ftol': tol, 'maxiter': maxiter})
     wall, cpu = time.perf_counter() - w0, time.process_time() - c_0
     nf, nj = prob.nfev, prob.njev
-    kkt, viol = prob.kkt(res.x)
+    kkt, viol = prob.kkt(res.x, multipliers=getattr(res, 'multipliers', None))
     return {'wall': wall, 'cpu': cpu, 'nfev': nf, 'njev': nj, 'integrations': evals[0],
             'nit': res.nit, 'value': prob.value(prob.evaluate(res.x))[0], 'kkt': kkt,
             'viol': viol, 'success': float(res.success)}

@@ -315,11 +315,36 @@ class Problem:
                         **({'jac': self.ineq_jac} if exact else {})})
         return out
 
-    def kkt(self, c: np.ndarray, active_tol: float = 1e-6) -> tuple[float, float]:
-        """Return (relative KKT residual, max constraint violation) at c."""
+    def kkt(self, c: np.ndarray, active_tol: float = 1e-6,
+            multipliers: np.ndarray | None = None) -> tuple[float, float]:
+        """
+        Return (relative KKT residual, max constraint violation) at c.
+
+        The residual is the smaller of two certificates, both relative to |grad f|: the
+        solver's own multipliers (equality first, then inequality, as SLSQP returns them),
+        ``|grad f - J^T lambda|`` plus the complementarity ``max |lambda_i h_i|`` and any
+        negative inequality multiplier; and the least-squares multipliers of the active set
+        (``h_i <= active_tol``, ``lambda >= 0``).
+        """
         from scipy.optimize import lsq_linear
 
         g = self.grad(c)
+        best = math.inf
+        if multipliers is not None:
+            lam = np.asarray(multipliers, dtype=float)
+            Jall = [self.eq_jac(c)] if self.complement.shape[0] else []
+            h_all = self.ineq(c)
+            if h_all.size:
+                Jall.append(self.ineq_jac(c))
+            if Jall and lam.size == sum(J.shape[0] for J in Jall):
+                Jm = np.concatenate(Jall)
+                ne = Jm.shape[0] - h_all.size
+                li = lam[ne:]
+                gn0 = max(float(np.linalg.norm(g)), 1e-300)
+                stat = float(np.linalg.norm(g - Jm.T @ lam)) / gn0
+                comp = float(np.max(np.abs(li * h_all), initial=0.0)) / gn0
+                dual = float(max(0.0, -np.min(li, initial=0.0))) / gn0
+                best = max(stat, comp, dual)
         rows, bounds_lo = [], []
         viol = 0.0
         if self.complement.shape[0]:
@@ -336,10 +361,10 @@ class Problem:
                 bounds_lo += [0.0] * int(np.sum(act))
         gn = float(np.linalg.norm(g))
         if not rows:
-            return gn / max(gn, 1e-300), viol
+            return min(best, gn / max(gn, 1e-300)), viol
         Jc = np.concatenate(rows)
         sol = lsq_linear(Jc.T, g, bounds=(np.array(bounds_lo), np.full(len(bounds_lo), np.inf)))
-        return float(np.linalg.norm(Jc.T @ sol.x - g)) / max(gn, 1e-300), viol
+        return min(best, float(np.linalg.norm(Jc.T @ sol.x - g)) / max(gn, 1e-300)), viol
 
 
 @dataclass(frozen=True)
@@ -516,7 +541,7 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
                    options={'ftol': tol, 'maxiter': maxiter})
     c = np.asarray(res.x, dtype=float)
     nfev, njev = prob.nfev, prob.njev
-    kkt, viol = prob.kkt(c)
+    kkt, viol = prob.kkt(c, multipliers=getattr(res, 'multipliers', None))
     nm = prob._required(c)
     value = prob.value(nm)[0]
     gait = fourier_gait(layout, c, period=period)

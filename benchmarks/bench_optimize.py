@@ -9,7 +9,8 @@ same ``ftol``) is solved twice: with the exact gradients of objective and constr
 with scipy's default two-point finite differences of both. Printed per problem: wall and CPU
 seconds, objective / gradient evaluations (for finite differences, the objective calls include
 those spent on the differences), iterations, the optimum reached and the KKT residual, and the
-ratios. No timing assertions; the machine may be shared, so CPU seconds are shown as well.
+ratios. The finite-difference runs integrate without the sensitivities (the plain, cheaper
+integration). No timing assertions; the machine may be shared, so CPU seconds are shown too.
 """
 
 from __future__ import annotations
@@ -47,14 +48,16 @@ def run(system: str, gait: str, direction: str, order: int, tol: float, maxiter:
     _, g0 = prob.value(prob.evaluate(c0))
     prob.scale = 0.05 / max(float(np.linalg.norm(g0)), 1e-12)
     prob.nfev = prob.njev = 0
+    prob.gradient = exact          # finite differences integrate without sensitivities
     evals = [0]
     inner = prob.evaluate
 
-    def counted(c: np.ndarray) -> object:  # every integration, whoever asks for it
-        key = np.asarray(c, dtype=float).tobytes()
-        if prob._last is None or prob._last[0] != key:
+    def counted(c: np.ndarray, need_grad: bool = False) -> object:  # every integration
+        before = prob._last
+        out = inner(c, need_grad)
+        if prob._last is not before:
             evals[0] += 1
-        return inner(c)
+        return out
 
     prob.evaluate = counted  # type: ignore[method-assign]
     w0, c_0 = time.perf_counter(), time.process_time()

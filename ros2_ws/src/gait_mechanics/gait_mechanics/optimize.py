@@ -121,7 +121,7 @@ def gait_length(model: Any, gait: Any, metric: str = 'kinetic', samples: int = 4
     T = float(gait.period)
     t = (np.arange(samples) + 0.5) * T / samples
     r, rd = gait.r(t), gait.r_dot(t)
-    G, _ = _metric(model, r, _model_at(model, r), metric)
+    G, _ = _metric(model, r, _model_at(model, r, False), metric, False)
     q = np.einsum('jn,jkn,kn->n', rd, G, rd)
     return float(np.sum(np.sqrt(np.maximum(q, 0.0))) * T / samples)
 
@@ -179,6 +179,9 @@ class Problem:
     limits: tuple[tuple[float, float], ...] | None = None
     margin: float = 5e-2
     singular_sign: float = 1.0
+    #: False: integrate without sensitivities unless a Jacobian is asked for (the plain
+    #: integration a finite-difference optimiser needs).
+    gradient: bool = True
     #: factor of the objective handed to scipy (SLSQP's first step is about |scale * grad|).
     scale: float = 1.0
     nfev: int = 0
@@ -200,7 +203,7 @@ class Problem:
         self.sample_basis, _ = self.layout.basis(s)        # (2N+1, S)
 
     # -- evaluation ----------------------------------------------------------------------
-    def evaluate(self, c: np.ndarray) -> NetMotion | None:
+    def evaluate(self, c: np.ndarray, need_grad: bool = False) -> NetMotion | None:
         """
         Return the (cached) net motion of the coefficients c.
 
@@ -209,18 +212,21 @@ class Problem:
         worse than any feasible one, so the line search steps back.
         """
         key = np.asarray(c, dtype=float).tobytes()
-        if self._last is None or self._last[0] != key:
+        stale = self._last is None or self._last[0] != key or (
+            need_grad and self._last[1] is not None and self._last[1].length_grad.size == 0)
+        if stale:
             try:
                 nm: NetMotion | None = net_motion(self.model, self.layout, c,
                                                   period=self.period, steps=self.steps,
-                                                  metric=self.metric)
+                                                  metric=self.metric,
+                                                  gradient=self.gradient or need_grad)
             except ModelError:
                 nm = None
             self._last = (key, nm)
         return self._last[1]
 
-    def _required(self, c: np.ndarray) -> NetMotion:
-        nm = self.evaluate(c)
+    def _required(self, c: np.ndarray, need_grad: bool = True) -> NetMotion:
+        nm = self.evaluate(c, need_grad)
         if nm is None:
             raise GaitError(f'{self.model.system_id}: the gait reaches the singular set.')
         return nm
@@ -536,6 +542,7 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
                      f'{np.round(nm.net, 6).tolist()}, length {nm.length:.4g}')
 
     exact = gradients == 'exact'
+    prob.gradient = exact
     res = minimize(prob.f, c0, jac=prob.grad if exact else None, method='SLSQP',
                    constraints=prob.constraints(exact), callback=callback,
                    options={'ftol': tol, 'maxiter': maxiter})

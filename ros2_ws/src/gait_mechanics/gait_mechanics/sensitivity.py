@@ -174,24 +174,30 @@ def _coords_and_jac(group: Any, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     raise GaitError(f'no coordinate derivative for the group {name}.')
 
 
-def _model_at(model: Any, r: np.ndarray) -> dict[str, np.ndarray]:
-    """Evaluate what the integration needs at the grid shapes r (m, J)."""
-    out = {'A': np.asarray(model.A(r)), 'dA': np.asarray(model.A_jacobian(r))}
+def _model_at(model: Any, r: np.ndarray, derivatives: bool = True) -> dict[str, np.ndarray]:
+    """Evaluate what the integration needs at the grid shapes r (m, J) (zero derivatives
+    when ``derivatives`` is False: the gradient is then not wanted)."""
+    m, J = r.shape
+
+    def jac(fn: Any, shape: tuple[int, ...]) -> np.ndarray:
+        return np.asarray(fn(r)) if derivatives else np.zeros((*shape, m, J))
+
+    out = {'A': np.asarray(model.A(r)), 'dA': jac(model.A_jacobian, (model.l, m))}
     if model.has_momentum:
         if model.l - model.k != 1:
             raise GaitError(f'{model.system_id}: only one momentum component is supported.')
         out['Gb'] = np.asarray(model.Gamma_bar(r))[:, 0]
-        out['dGb'] = np.asarray(model.Gamma_bar_jacobian(r))[:, 0]
+        out['dGb'] = jac(model.Gamma_bar_jacobian, (model.l, 1))[:, 0]
         out['Sig'] = np.asarray(model.Sigma(r))[0]
-        out['dSig'] = np.asarray(model.Sigma_jacobian(r))[0]
+        out['dSig'] = jac(model.Sigma_jacobian, (1, m, m))[0]
         if not model.integrating_factor_exact:
             out['c'] = np.asarray(model.momentum_residual(r))[0]
-            out['dc'] = np.asarray(model.momentum_residual_jacobian(r))[0]
+            out['dc'] = jac(model.momentum_residual_jacobian, (1, m))[0]
     return out
 
 
-def _metric(model: Any, r: np.ndarray, ev: dict[str, np.ndarray], metric: str
-            ) -> tuple[np.ndarray, np.ndarray]:
+def _metric(model: Any, r: np.ndarray, ev: dict[str, np.ndarray], metric: str,
+            derivatives: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Return G (m, m, J) and dG/dr_p (m, m, m, J) of the shape metric."""
     m, J = r.shape
     if metric == 'euclidean':
@@ -201,6 +207,9 @@ def _metric(model: Any, r: np.ndarray, ev: dict[str, np.ndarray], metric: str
         raise GaitError(f'metric must be one of {", ".join(METRICS)}, got {metric!r}.')
     l = model.l  # noqa: E741 (the thesis name)
     Mm = np.asarray(model.mass_matrix(r))
+    if not derivatives:
+        Jm = np.concatenate([-ev['A'], np.broadcast_to(np.eye(m)[:, :, None], (m, m, J))])
+        return np.einsum('ajn,abn,bkn->jkn', Jm, Mm, Jm), np.zeros((m, m, m, J))
     dMm = np.asarray(model.mass_matrix_jacobian(r))
     Jm = np.concatenate([-ev['A'], np.broadcast_to(np.eye(m)[:, :, None], (m, m, J))])
     dJ = np.concatenate([-ev['dA'], np.zeros((m, m, m, J))])
@@ -213,8 +222,8 @@ def _metric(model: Any, r: np.ndarray, ev: dict[str, np.ndarray], metric: str
 
 
 def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
-               period: float = TWO_PI, steps: int = 256, metric: str = 'kinetic'
-               ) -> NetMotion:
+               period: float = TWO_PI, steps: int = 256, metric: str = 'kinetic',
+               gradient: bool = True) -> NetMotion:
     """
     Return the net motion per cycle of a Fourier gait and its exact gradient.
 
@@ -224,6 +233,9 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
     :param period: seconds per cycle.
     :param steps: Runge-Kutta steps per cycle.
     :param metric: 'kinetic' or 'euclidean' (for the length).
+    :param gradient: False to skip the sensitivities (``net_jac``, ``length_grad`` are then
+        empty (l, 0) and (0,) arrays): the plain integration, as a finite-difference
+        optimiser would use it.
     :raises ModelError: when the gait reaches the singular set (from the model).
     """
     if layout.m != model.m:
@@ -234,7 +246,8 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
         raise GaitError(f'coefficients must be {layout.size} finite numbers.')
     if isinstance(steps, bool) or int(steps) < 4:
         raise GaitError(f'steps must be an integer >= 4, got {steps!r}.')
-    m, P, Q = layout.m, layout.size, layout.per_variable
+    m, Q = layout.m, layout.per_variable
+    P = layout.size if gradient else 0
     nst = int(steps)
     T = float(period)
     omega = TWO_PI / T
@@ -248,10 +261,10 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
     # dr_i/dc and dr_dot_i/dc: block i of the P coefficients is B (resp. omega dB).
     drdc = np.zeros((m, P, J))
     drddc = np.zeros((m, P, J))
-    for i in range(m):
+    for i in range(m if gradient else 0):
         drdc[i, i * Q:(i + 1) * Q] = B
         drddc[i, i * Q:(i + 1) * Q] = omega * dB
-    ev = _model_at(model, r)
+    ev = _model_at(model, r, gradient)
     A, dA = ev['A'], ev['dA']
     xi_g = -np.einsum('ijn,jn->in', A, rd)
     dA_c = np.einsum('ijpn,pPn->ijPn', dA, drdc, optimize=True)          # dA/dc (l, m, P, J)
@@ -337,7 +350,7 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
             net[a] = net[a] + TWO_PI * round((cont - net[a]) / TWO_PI)
     net_jac = np.einsum('iab,Pab->iP', dnet_dM, dM)
 
-    G, dG = _metric(model, r, ev, metric)
+    G, dG = _metric(model, r, ev, metric, gradient)
     q = np.einsum('jn,jkn,kn->n', rd, G, rd, optimize=True)
     f = np.sqrt(np.maximum(q, 0.0))
     dq = (np.einsum('jn,jkpn,pPn,kn->Pn', rd, dG, drdc, rd, optimize=True)

@@ -109,3 +109,15 @@ def test_projection_recovers_fourier_coefficients() -> None:
     assert np.allclose(layout.project(r), c, atol=1e-12)
     gait = _fourier_gait(layout, c, 2 * np.pi)
     assert np.allclose(gait.r(s), r, atol=1e-12)
+
+
+@pytest.mark.parametrize(('sid', 'parameter_set'), [('kinematic_snake', None),
+                                                     ('vi_snakeboard', 'ch8_robot')])
+def test_plain_integration_is_the_same_objective(sid: str, parameter_set: str | None) -> None:
+    """gradient=False (the finite-difference baseline) computes the same net and length."""
+    model, layout, c, period = _start(sid, order=3, parameter_set=parameter_set)
+    full = net_motion(model, layout, c, period=period, steps=64)
+    plain = net_motion(model, layout, c, period=period, steps=64, gradient=False)
+    assert np.array_equal(full.net, plain.net)
+    assert full.length == plain.length
+    assert plain.net_jac.shape == (model.l, 0) and plain.length_grad.shape == (0,)

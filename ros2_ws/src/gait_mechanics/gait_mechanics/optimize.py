@@ -40,8 +40,10 @@ __all__ = ['OBJECTIVES', 'OptimizationResult', 'Problem', 'build_problem', 'expr
 
 OBJECTIVES = ('displacement', 'efficiency', 'speed')
 TWO_PI = 2.0 * math.pi
-#: Phases at which joint limits and the singular margin are imposed.
-CONSTRAINT_SAMPLES = 64
+#: Phases per harmonic at which joint limits and the singular margin are imposed (16 N in
+#: all; the SLSQP subproblem's cost grows with their number). The returned
+#: ``limit_violation`` is measured on a fine grid between them.
+SAMPLES_PER_HARMONIC = 16
 #: What objective and constraints report at a trial point on the singular set.
 _POISON = 1e12
 
@@ -182,6 +184,9 @@ class Problem:
     #: False: integrate without sensitivities unless a Jacobian is asked for (the plain
     #: integration a finite-difference optimiser needs).
     gradient: bool = True
+    #: (joint-limit, margin) tightening of the sampled constraints, raised by
+    #: :func:`optimize` when the optimum violates the true limits between the samples.
+    tighten: tuple[float, float] = (0.0, 0.0)
     #: factor of the objective handed to scipy (SLSQP's first step is about |scale * grad|).
     scale: float = 1.0
     nfev: int = 0
@@ -199,7 +204,8 @@ class Problem:
         d = self.direction.reshape(-1, 1)
         u, _, _ = np.linalg.svd(d, full_matrices=True)
         self.complement = u[:, 1:].T                       # (l-1, l), rows orthonormal
-        s = np.linspace(0.0, TWO_PI, CONSTRAINT_SAMPLES, endpoint=False)
+        s = np.linspace(0.0, TWO_PI, max(16, SAMPLES_PER_HARMONIC * self.layout.order),
+                        endpoint=False)
         self.sample_basis, _ = self.layout.basis(s)        # (2N+1, S)
 
     # -- evaluation ----------------------------------------------------------------------
@@ -285,12 +291,12 @@ class Problem:
         if self.limits is not None:
             for i, (lo, hi) in enumerate(self.limits):
                 if math.isfinite(hi):
-                    parts.append(hi - r[i])
+                    parts.append(hi - self.tighten[0] - r[i])
                 if math.isfinite(lo):
-                    parts.append(r[i] - lo)
+                    parts.append(r[i] - lo - self.tighten[0])
         if self.margin > 0:
             parts.append(self.singular_sign * np.asarray(self.model.singular_value(r))
-                         - self.margin)
+                         - self.margin - self.tighten[1])
         return np.concatenate(parts) if parts else np.zeros(0)
 
     def ineq_jac(self, c: np.ndarray) -> np.ndarray:
@@ -310,6 +316,21 @@ class Problem:
             dsv = np.asarray(self.model.singular_value_jacobian(r))       # (m, S)
             parts.append(self.singular_sign * np.einsum('is,isP->sP', dsv, L))
         return np.concatenate(parts) if parts else np.zeros((0, self.layout.size))
+
+    def limit_violations(self, c: np.ndarray, samples: int = 2048) -> tuple[float, float]:
+        """Return the largest (joint-limit, margin) violations on a fine grid (>= 0)."""
+        r, _ = self.layout.curve(c, np.linspace(0.0, TWO_PI, samples, endpoint=False))
+        joint = margin = 0.0
+        for i, (lo, hi) in enumerate(self.limits or ()):
+            joint = max(joint, float(np.max(r[i] - hi)), float(np.max(lo - r[i])))
+        if self.margin > 0:
+            sv = self.singular_sign * np.asarray(self.model.singular_value(r))
+            margin = max(margin, float(np.max(self.margin - sv)))
+        return joint, margin
+
+    def limit_violation(self, c: np.ndarray, samples: int = 2048) -> float:
+        """Return the largest violation of the joint limits and the margin on a fine grid."""
+        return max(self.limit_violations(c, samples))
 
     def constraints(self, exact: bool = True) -> list[dict[str, Any]]:
         """Return the SLSQP constraint dicts (with or without the exact Jacobians)."""
@@ -393,6 +414,8 @@ class OptimizationResult:
     period: float
     kkt_residual: float
     constraint_violation: float
+    #: max violation of joint limits and singular margin between the constraint samples.
+    limit_violation: float
     iterations: int
     nfev: int
     njev: int
@@ -416,6 +439,7 @@ class OptimizationResult:
             'coefficients': list(self.coefficients), 'order': self.order,
             'period': self.period, 'kkt_residual': self.kkt_residual,
             'constraint_violation': self.constraint_violation,
+            'limit_violation': self.limit_violation,
             'iterations': self.iterations, 'objective_evaluations': self.nfev,
             'gradient_evaluations': self.njev, 'seconds': self.seconds, 'start': self.start,
             'start_value': self.start_value, 'length_bound': self.length_bound,
@@ -430,7 +454,7 @@ def build_problem(model: Any, direction: np.ndarray, start_c: np.ndarray, layout
                   period: float = TWO_PI, steps: int = 128, length: float | None = None,
                   start_length: float | None = None, margin: float = 5e-2) -> Problem:
     """Return the :class:`Problem` (length bound: ``length``, else the start's length)."""
-    s = np.linspace(0.0, TWO_PI, CONSTRAINT_SAMPLES, endpoint=False)
+    s = np.linspace(0.0, TWO_PI, 256, endpoint=False)
     r0, _ = layout.curve(start_c, s)
     sv = np.asarray(model.singular_value(r0))
     sign = 1.0 if float(np.median(sv)) >= 0 else -1.0
@@ -543,10 +567,21 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
 
     exact = gradients == 'exact'
     prob.gradient = exact
-    res = minimize(prob.f, c0, jac=prob.grad if exact else None, method='SLSQP',
-                   constraints=prob.constraints(exact), callback=callback,
-                   options={'ftol': tol, 'maxiter': maxiter})
-    c = np.asarray(res.x, dtype=float)
+    c = c0
+    iterations = 0
+    for _ in range(4):  # tighten the sampled limits until the curve keeps the true ones
+        res = minimize(prob.f, c, jac=prob.grad if exact else None, method='SLSQP',
+                       constraints=prob.constraints(exact), callback=callback,
+                       options={'ftol': tol, 'maxiter': maxiter})
+        c = np.asarray(res.x, dtype=float)
+        iterations += int(res.nit)
+        joint, marg = prob.limit_violations(c)
+        if joint <= 1e-9 and marg <= 1e-9:
+            break
+        prob.tighten = (prob.tighten[0] + 1.2 * joint, prob.tighten[1] + 1.2 * marg)
+        if progress is not None:
+            progress(f'the gait leaves the limits between the samples by {joint:.2e} '
+                     f'(joints), {marg:.2e} (margin); tightening and solving again')
     nfev, njev = prob.nfev, prob.njev
     kkt, viol = prob.kkt(c, multipliers=getattr(res, 'multipliers', None))
     nm = prob._required(c)
@@ -560,7 +595,8 @@ def optimize(system: str, direction: str | Sequence[float], *, objective: str = 
         length=float(nm.length), metric=metric,
         expressions=tuple(expressions(layout, c)), coefficients=tuple(float(v) for v in c),
         order=order, period=float(period), kkt_residual=float(kkt),
-        constraint_violation=float(viol), iterations=int(res.nit), nfev=nfev, njev=njev,
+        constraint_violation=float(viol), limit_violation=prob.limit_violation(c),
+        iterations=iterations, nfev=nfev, njev=njev,
         seconds=time.perf_counter() - t0, start=start_name, start_value=float(start_value),
         length_bound=None if prob.length_bound is None else float(prob.length_bound),
         success=bool(res.success), message=str(res.message),

@@ -18,7 +18,7 @@ import pytest
 
 from gait_mechanics.cli import main
 from gait_mechanics.errors import GaitError
-from gait_mechanics.gaits import get_spec
+from gait_mechanics.gaits import expression_gait, get_spec
 from gait_mechanics.model import load_model
 from gait_mechanics.optimize import (
     build_problem, gait_length, optimize, parse_direction, start_coefficients,
@@ -93,6 +93,12 @@ def test_cli_json_optimum_beats_the_thesis_gait() -> None:
     for key in KEYS:
         assert key in obj, key
     assert obj['kkt_residual'] < 1e-4
+    assert obj['limit_violation'] <= 1e-9
+    # the printed gait itself keeps the joint limits (sampled finely from the expressions)
+    gait = expression_gait('pivoting_snake', obj['expressions'])
+    r = gait.r(np.linspace(0.0, gait.period, 4001))
+    for i, (lo, hi) in enumerate(model.joint_limits):
+        assert lo - 1e-9 <= r[i].min() and r[i].max() <= hi + 1e-9
     # the same length budget as the thesis gait, measured independently on the gait itself
     assert obj['length_bound'] == pytest.approx(gait_length(model, spec.gait), rel=1e-9)
     assert obj['length'] <= obj['length_bound'] * (1 + 1e-6)
@@ -132,6 +138,7 @@ def test_optimum_beats_the_thesis_gait(sid: str, gait: str, kkt_tol: float) -> N
     assert res.length_bound == pytest.approx(length, rel=1e-9)
     assert res.kkt_residual < kkt_tol
     assert res.constraint_violation < 1e-6
+    assert res.limit_violation <= 1e-9      # joint limits and margin between the samples too
     assert res.value > before
     others = np.delete(np.asarray(res.net), list(res.direction_vector).index(
         max(res.direction_vector, key=abs)))

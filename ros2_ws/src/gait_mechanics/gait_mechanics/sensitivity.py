@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from gait_mechanics.errors import GaitError
+from gait_mechanics.errors import GaitError, ModelError
 
 __all__ = ['METRICS', 'FourierLayout', 'NetMotion', 'net_motion']
 
@@ -236,7 +236,8 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
     :param gradient: False to skip the sensitivities (``net_jac``, ``length_grad`` are then
         empty (l, 0) and (0,) arrays): the plain integration, as a finite-difference
         optimiser would use it.
-    :raises ModelError: when the gait reaches the singular set (from the model).
+    :raises ModelError: when the gait reaches the singular set (from the model) or its net
+        motion or length overflows.
     """
     if layout.m != model.m:
         raise GaitError(f'the layout has {layout.m} base variables, {model.system_id} '
@@ -337,11 +338,15 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
     suffix = np.empty((nst + 1, d, d))
     prefix[0] = eye
     suffix[nst] = eye
-    for n in range(nst):
-        prefix[n + 1] = prefix[n] @ Phi[n]
-        suffix[nst - 1 - n] = Phi[nst - 1 - n] @ suffix[nst - n]
-    M = prefix[nst]
-    dM = np.sum(prefix[:nst, None] @ dPhi @ suffix[1:, None], axis=0)
+    with np.errstate(all='ignore'):
+        for n in range(nst):
+            prefix[n + 1] = prefix[n] @ Phi[n]
+            suffix[nst - 1 - n] = Phi[nst - 1 - n] @ suffix[nst - n]
+        M = prefix[nst]
+        dM = np.sum(prefix[:nst, None] @ dPhi @ suffix[1:, None], axis=0)
+    if not (np.all(np.isfinite(prefix)) and np.all(np.isfinite(dM))):
+        raise ModelError(f'{model.system_id}: the net motion of this gait is not finite in '
+                         'floating point (it comes too close to the singular set).')
     net, dnet_dM = _coords_and_jac(group, M)
     if group.angle_indices:  # continue the angles along the cycle (as simulate does)
         path = np.asarray(group.coords(prefix), dtype=float)
@@ -360,6 +365,9 @@ def net_motion(model: Any, layout: FourierLayout, coefficients: np.ndarray, *,
     w = 0.5 * h                                                  # periodic trapezoid
     length = float(w * np.sum(f[:-1]))
     length_grad = w * np.sum(df[:, :-1], axis=1)
+    if not (math.isfinite(length) and np.all(np.isfinite(length_grad))):
+        raise ModelError(f'{model.system_id}: the length of this gait is not finite in '
+                         'floating point (it comes too close to the singular set).')
     del l
     return NetMotion(net=net, net_jac=net_jac, length=length, length_grad=length_grad,
                      rho_final=rho_final, matrix=M)

@@ -98,6 +98,11 @@ class CompiledModel:
     def _has(self, name: str) -> bool:
         return hasattr(self._module, name)
 
+    @property
+    def has_shape_derivatives(self) -> bool:
+        """Tell whether the model carries the generated shape derivatives (symbolic route)."""
+        return self._has('A_jac_parts')
+
     def _rational(self, name: str, dims: tuple[int, ...], r: object, on_singular: str,
                   tol: float) -> np.ndarray:
         """Evaluate ``[den, norm2, *quotients]``; return the quotients off the singular set."""

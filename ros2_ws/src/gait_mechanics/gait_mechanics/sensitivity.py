@@ -64,7 +64,7 @@ class FourierLayout:
         return self.m * self.per_variable
 
     def basis(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Return the basis (2N+1, J) and its s-derivative at the phases s (J,)."""
+        """Return the Fourier basis, shape (2N+1, J), and its s-derivative at phases s (J,)."""
         s = np.asarray(s, dtype=float)
         k = np.arange(1, self.order + 1, dtype=float)[:, None]
         ks = k * s[None, :]
@@ -175,9 +175,17 @@ def _coords_and_jac(group: Any, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _model_at(model: Any, r: np.ndarray, derivatives: bool = True) -> dict[str, np.ndarray]:
-    """Evaluate what the integration needs at the grid shapes r (m, J) (zero derivatives
-    when ``derivatives`` is False: the gradient is then not wanted)."""
+    """
+    Evaluate what the integration needs at the grid shapes r (m, J).
+
+    The derivatives are zero when ``derivatives`` is False (the gradient is not wanted).
+    """
     m, J = r.shape
+    if derivatives and not model.has_shape_derivatives:
+        raise GaitError(f'{model.system_id}: exact gradients need the shape derivatives of the '
+                        'symbolic route, and this model was compiled by the numeric route '
+                        '(viscous systems, more than three base variables); the plain '
+                        'integration (gradient=False) works.')
 
     def jac(fn: Any, shape: tuple[int, ...]) -> np.ndarray:
         return np.asarray(fn(r)) if derivatives else np.zeros((*shape, m, J))

@@ -14,20 +14,24 @@ import numpy as np
 import pytest
 
 from gait_mechanics.catalog import available_system_ids
+from gait_mechanics.errors import GaitError
 from gait_mechanics.gaits import FourierGait, library_gaits
 from gait_mechanics.model import load_model
 from gait_mechanics.sensitivity import FourierLayout, net_motion
 from gait_mechanics.simulate import simulate
 
 SYSTEMS = available_system_ids()
+#: The systems compiled by the symbolic route, which carries the shape derivatives (the
+#: numeric route of the viscous swimmer has none yet: its gradient is refused, see below).
+DIFFERENTIABLE = tuple(s for s in SYSTEMS if load_model(s).has_shape_derivatives)
 #: (system, parameter set): every system at its defaults, and the Chapter 8 robot, whose f is
 #: not an integrating factor (rho_dot has the (c . r_dot) rho term).
-CASES = [(sid, None) for sid in SYSTEMS] + [('vi_snakeboard', 'ch8_robot')]
+CASES = [(sid, None) for sid in DIFFERENTIABLE] + [('vi_snakeboard', 'ch8_robot')]
 
 
 def _start(sid: str, order: int, seed: int = 3, parameter_set: str | None = None
            ) -> tuple[object, FourierLayout, np.ndarray, float]:
-    """A perturbed Fourier projection of the system's first library gait (regular shapes)."""
+    """Return a perturbed Fourier projection of the first library gait (regular shapes)."""
     model = load_model(sid, parameter_set=parameter_set)
     layout = FourierLayout(model.m, order)
     gait = library_gaits(sid)[0].gait
@@ -78,7 +82,18 @@ def test_net_motion_matches_the_magnus_simulation(sid: str, parameter_set: str |
     assert np.allclose(nm.matrix, res.net_matrix, atol=1e-6 * scale)
 
 
-@pytest.mark.parametrize('sid', SYSTEMS)
+def test_a_numeric_route_model_refuses_gradients_but_integrates() -> None:
+    assert 'purcell_swimmer' in SYSTEMS and 'purcell_swimmer' not in DIFFERENTIABLE
+    model, layout, c, period = _start('purcell_swimmer', order=2)
+    with pytest.raises(GaitError, match='purcell_swimmer: exact gradients need the shape '
+                       'derivatives of the symbolic route'):
+        net_motion(model, layout, c, period=period)
+    nm = net_motion(model, layout, c, period=period, steps=256, gradient=False)
+    res = simulate(model, _fourier_gait(layout, c, period))
+    assert np.max(np.abs(nm.net - res.net)) < 1e-6 * max(1.0, float(np.max(np.abs(res.net))))
+
+
+@pytest.mark.parametrize('sid', DIFFERENTIABLE)
 def test_generated_shape_derivatives(sid: str) -> None:
     model = load_model(sid)
     gait = library_gaits(sid)[0].gait
@@ -111,8 +126,8 @@ def test_projection_recovers_fourier_coefficients() -> None:
     assert np.allclose(gait.r(s), r, atol=1e-12)
 
 
-@pytest.mark.parametrize(('sid', 'parameter_set'), [('kinematic_snake', None),
-                                                     ('vi_snakeboard', 'ch8_robot')])
+@pytest.mark.parametrize(('sid', 'parameter_set'), [
+    ('kinematic_snake', None), ('vi_snakeboard', 'ch8_robot')])
 def test_plain_integration_is_the_same_objective(sid: str, parameter_set: str | None) -> None:
     """gradient=False (the finite-difference baseline) computes the same net and length."""
     model, layout, c, period = _start(sid, order=3, parameter_set=parameter_set)

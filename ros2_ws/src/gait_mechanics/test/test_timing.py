@@ -34,9 +34,9 @@ def _gaits(sid: str, name: str) -> tuple[object, list[object]]:
     return model, out
 
 
-@pytest.mark.parametrize(('sid', 'name', 'kinematic'), [('kinematic_snake', 'phi1', True),
-                                                         ('snakeboard', 'PD_phi1', False),
-                                                         ('vi_snakeboard', 'KD_phi1', False)])
+@pytest.mark.parametrize(('sid', 'name', 'kinematic'), [
+    ('kinematic_snake', 'phi1', True), ('snakeboard', 'PD_phi1', False),
+    ('vi_snakeboard', 'KD_phi1', False)])
 def test_period_and_timing(sid: str, name: str, kinematic: bool) -> None:
     model, (uniform, warped) = _gaits(sid, name)
     nets = [simulate(model, uniform.with_(period=T), cycles=2).net

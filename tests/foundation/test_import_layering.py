@@ -38,7 +38,7 @@ ALLOWED = {
 }
 #: The only gait_mechanics modules that gait_common may import (they import no sympy).
 COMMON_MAY_USE = {'gait_mechanics', 'gait_mechanics.catalog', 'gait_mechanics.errors',
-                  'gait_mechanics.model', 'gait_mechanics.timing'}
+                  'gait_mechanics.model', 'gait_mechanics.registry', 'gait_mechanics.timing'}
 #: The light modules of gait_mechanics every node package may use (numpy only, no sympy or
 #: scipy): interpolation, poses and what they import. The executor and the experiments
 #: package use no other; the bridges none other at module level (the mock bridge loads the
@@ -203,7 +203,7 @@ def test_the_graph_sees_lazy_relative_and_submodule_imports() -> None:
     # module level, absolute: gait_common's robot files need the catalog's ids
     assert ('gait_common.robot_schema', 'gait_mechanics.catalog', False) in pairs
     # inside a function: the mock bridge derives the model only when the node starts
-    assert ('servo_bridge.mock_bridge_node', 'gait_mechanics.model', True) in pairs
+    assert ('servo_bridge.mock_bridge_node', 'gait_mechanics.registry', True) in pairs
     # relative: from .bag.reader import BagReader
     assert ('gait_experiments.analysis', 'gait_experiments.bag.reader', False) in pairs
     # from package import submodule

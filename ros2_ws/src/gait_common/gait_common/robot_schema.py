@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+import os
 from pathlib import Path
 from typing import Any
 
@@ -118,6 +119,8 @@ class RobotConfig:
 
     robot: str
     description: str
+    #: What the model loaders take (:func:`gait_mechanics.registry.load_system`): a built-in
+    #: id, or the absolute path of a user's description file (named by id or path).
     system: str
     parameter_set: str | None
     parameters: Mapping[str, float]
@@ -125,6 +128,8 @@ class RobotConfig:
     planner: PlannerSettings
     hardware: HardwareConfig
     path: Path | None = field(default=None, compare=False)
+    #: The system's id (the same as ``system`` for a built-in).
+    system_id: str = ''
 
     @property
     def protocol(self) -> str:
@@ -209,15 +214,40 @@ def _planner(top: Section) -> PlannerSettings:
     return PlannerSettings(default_period=period, knot_spacing=spacing, max_cycles=max_cycles)
 
 
+def _system_reference(system: str, path: Path | None) -> str:
+    """
+    Return the reference every loader takes for a file's ``system`` entry.
+
+    A built-in id stays; a user's system (an id on GAIT_SYSTEM_PATH, or a description file,
+    relative paths against the robot file's directory) becomes its file's absolute path.
+    """
+    from gait_mechanics.errors import ModelError
+    from gait_mechanics.registry import is_file_reference, resolve_system  # no sympy
+
+    if system in KNOWN_SYSTEMS:
+        return system
+    given = system
+    if is_file_reference(system):
+        given = os.path.expanduser(system)
+        if not os.path.isabs(given) and path is not None:
+            given = os.path.join(os.path.dirname(os.path.abspath(path)), given)
+        given = os.path.abspath(given)
+    try:
+        source = resolve_system(given)
+    except ModelError as exc:
+        raise fail('system', str(exc).splitlines()[0].rstrip('.')) from None
+    return source.id if source.builtin else str(source.path)
+
+
 def _description(system: str) -> Any:
     """Return a system's base variables and parameters (what the file is checked against)."""
     from gait_mechanics.errors import ModelError
-    from gait_mechanics.model import system_facts  # the compiled metadata: no sympy
+    from gait_mechanics.registry import system_facts  # compiled metadata or the YAML: no sympy
 
     try:
         return system_facts(system)
     except ModelError as exc:
-        raise fail('system', str(exc).rstrip('.')) from None
+        raise fail('system', str(exc).splitlines()[0].rstrip('.')) from None
 
 
 def _parameter_set(top: Section, description: Any) -> str | None:
@@ -287,10 +317,7 @@ def parse_robot(data: Any, *, path: Path | None = None) -> RobotConfig:
     for name in ('robot', 'system', 'joints', 'hardware'):
         top.raw(name)
     robot = top.string('robot')
-    system = top.string('system')
-    if system not in KNOWN_SYSTEMS:
-        raise fail('system', f'unknown system {brief(system)}; known systems: '
-                   f'{", ".join(KNOWN_SYSTEMS)}')
+    system = _system_reference(top.string('system'), path)
     joints = tuple(_joint(j, key) for key, j in top.items('joints'))
     for attr in ('name', 'base_variable'):
         seen: set[str] = set()
@@ -314,4 +341,5 @@ def parse_robot(data: Any, *, path: Path | None = None) -> RobotConfig:
         joints=ordered,
         planner=planner,
         hardware=hardware,
-        path=path)
+        path=path,
+        system_id=system_description.id)

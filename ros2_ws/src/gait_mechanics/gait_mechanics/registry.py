@@ -17,13 +17,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 import os
 from pathlib import Path
+import re
 from typing import Any
 
 from gait_mechanics.catalog import SYSTEM_IDS
 from gait_mechanics.errors import ModelError
 
 __all__ = ['ENV_VAR', 'SystemSource', 'is_file_reference', 'list_systems', 'load_system',
-           'load_system_description', 'resolve_system', 'search_path']
+           'load_system_description', 'resolve_system', 'search_path', 'system_facts']
 
 #: Environment variable listing directories of description files.
 ENV_VAR = 'GAIT_SYSTEM_PATH'
@@ -165,3 +166,93 @@ def load_system(system: str, params: Mapping[str, float] | None = None,
         return model.load_model(source.id, params, parameter_set)
     return model.compile_description(load_system_description(system), params, parameter_set,
                                      route=route)
+
+
+def _plain_number(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    number = float(value)
+    return number if number == number and abs(number) != float('inf') else None
+
+
+def _plain_facts(data: Any) -> Any:
+    """
+    Return the facts of parsed description data whose base, parameters and sets are plain.
+
+    Plain: names that are identifiers, parameter defaults and set values that are numbers
+    (not expressions).  Anything else gives None, and the caller reads the file with the full
+    reader (:mod:`gait_mechanics.description_file`), whose messages name file, line and key.
+    """
+    from gait_mechanics.model import ParameterFacts, SystemFacts
+
+    def name_ok(v: Any) -> bool:
+        return isinstance(v, str) and v.isidentifier() and v.isascii() and \
+            v not in ('t', 'pi', 'e')
+
+    if not isinstance(data, dict) or not isinstance(data.get('id'), str) or \
+            not re.fullmatch(r'[a-z][a-z0-9_]{0,63}', data['id']):
+        return None
+    base, raw_params = data.get('base'), data.get('parameters')
+    raw_sets = data.get('parameter_sets') or {}
+    if not isinstance(base, list) or not base or not all(name_ok(b) for b in base) or \
+            not isinstance(raw_params, list) or not isinstance(raw_sets, dict):
+        return None
+    params = []
+    for item in raw_params:
+        if not isinstance(item, dict) or not set(item) <= {'name', 'default', 'unit', 'meaning',
+                                                          'positive'}:
+            return None
+        default = _plain_number(item.get('default'))
+        unit, positive = item.get('unit', ''), item.get('positive', True)
+        if not name_ok(item.get('name')) or default is None or not isinstance(unit, str) or \
+                not isinstance(positive, bool) or (positive and default <= 0):
+            return None
+        params.append(ParameterFacts(item['name'], default, unit, positive))
+    names = [*base, *(p.name for p in params)]
+    if len(set(names)) != len(names):
+        return None
+    sets: dict[str, dict[str, float]] = {}
+    for set_name, overrides in raw_sets.items():
+        if not name_ok(set_name) or not isinstance(overrides, dict):
+            return None
+        values = {k: _plain_number(v) for k, v in overrides.items()}
+        if not set(values) <= {p.name for p in params} or None in values.values():
+            return None
+        sets[set_name] = values
+    return SystemFacts(id=data['id'], base_names=tuple(base), parameters=tuple(params),
+                       parameter_sets=sets)
+
+
+def system_facts(system: str) -> Any:
+    """
+    Return the :class:`~gait_mechanics.model.SystemFacts` of an id or a description file.
+
+    What a robot file is checked against (base variables, parameters, parameter sets), without
+    sympy where possible: a built-in from its compiled model's metadata
+    (:func:`gait_mechanics.model.system_facts`, a warm cache), a description file from its
+    YAML when those entries are plain names and numbers (else by the full reader, which imports
+    sympy).  The rest of a file (bodies, wheels, ...) is checked when its model is loaded.
+
+    :raises ModelError: unknown system, missing or broken file, a file reusing a built-in id.
+    """
+    source = resolve_system(system)
+    if source.builtin:
+        from gait_mechanics.model import system_facts as builtin_facts
+
+        return builtin_facts(source.id)
+    from gait_mechanics.safe_yaml import read_located
+
+    assert source.path is not None
+    data, _ = read_located(source.path)
+    facts = _plain_facts(data)
+    if facts is None:
+        from gait_mechanics.description_file import load_description_file
+        from gait_mechanics.model import ParameterFacts, SystemFacts
+
+        desc = load_description_file(source.path, check=False)
+        facts = SystemFacts(
+            id=desc.id, base_names=tuple(desc.base_names),
+            parameters=tuple(ParameterFacts(p.name, float(p.default), p.unit, p.positive)
+                             for p in desc.parameters),
+            parameter_sets={k: dict(v) for k, v in desc.parameter_sets.items()})
+    return facts

@@ -25,7 +25,8 @@ from typing import Generic, TypeVar
 
 from gait_mechanics.errors import GaitError, ModelError
 from gait_mechanics.gaits import expression_gait, Gait, GaitSpec, library_gaits
-from gait_mechanics.model import CompiledModel, load_model
+from gait_mechanics.model import CompiledModel
+from gait_mechanics.registry import load_system
 from gait_mechanics.simulate import simulate, SimulationResult
 import numpy as np
 
@@ -142,8 +143,8 @@ class Planner:
         """Return the compiled model of a target (cached; PlanError on a model error)."""
         def load() -> CompiledModel:
             try:
-                return load_model(target.system, params=dict(target.params) or None,
-                                  parameter_set=target.parameter_set)
+                return load_system(target.system, params=dict(target.params) or None,
+                                   parameter_set=target.parameter_set)
             except ModelError as exc:
                 raise PlanError(f'model of {target.system}: {exc}') from exc
 

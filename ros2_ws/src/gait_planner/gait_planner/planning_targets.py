@@ -17,6 +17,8 @@ import re
 
 from gait_common.robot_config import list_robots, load_robot, RobotConfig, RobotConfigError
 from gait_mechanics.catalog import SYSTEM_IDS
+from gait_mechanics.errors import ModelError
+from gait_mechanics.registry import is_file_reference, list_systems, resolve_system
 
 from gait_planner.planning_approach import JointSpec
 from gait_planner.planning_records import (elide, MESSAGE_LIMIT, PlanError, PlannerOverrides,
@@ -35,8 +37,8 @@ _LIST_HINT = 'gaitctl list, or the ListGaits service'
 
 
 def known_systems() -> tuple[str, ...]:
-    """Return the mechanics-core system ids."""
-    return tuple(SYSTEM_IDS)
+    """Return the system ids: the built-ins, then the description files on GAIT_SYSTEM_PATH."""
+    return (*SYSTEM_IDS, *(s.id for s in list_systems(errors=[]) if not s.builtin))
 
 
 def known_robots() -> tuple[str, ...]:
@@ -106,10 +108,23 @@ def _allowed_robot_file(robot: str, allowed_dirs: tuple[str, ...]) -> str:
     refused = (f'robot: {elide(robot)} is not a robot id; a request names its robot by id '
                f'({_known()}); a file path is refused unless it is absolute and in a '
                "directory of the planner's parameter allowed_robot_dirs")
+    return _allowed_file(robot, allowed_dirs, refused)
+
+
+def _allowed_file(text: str, allowed_dirs: tuple[str, ...], refused: str) -> str:
+    """
+    Return the real path of a YAML file a request names, inside one of ``allowed_dirs``.
+
+    The one rule for every file a request may name (a robot file, a system description
+    file): absolute, ``.yaml``/``.yml``, and, symlinks resolved, inside an allowed directory.
+
+    :raises PlanError: ``refused`` (plus the allowed directories) for any other text; nothing
+        is read and the message never says whether such a file exists.
+    """
     dirs = [d for d in allowed_dirs if d]
     if not dirs:
         raise PlanError(f'{refused} (none allowed).')
-    path = Path(robot)
+    path = Path(text)
     if not path.is_absolute() or path.suffix not in _ROBOT_SUFFIXES:
         raise PlanError(f'{refused} ({", ".join(dirs)}).')
     try:  # symlinks resolved: a link out of an allowed directory is refused
@@ -120,6 +135,41 @@ def _allowed_robot_file(robot: str, allowed_dirs: tuple[str, ...]) -> str:
     if real.suffix not in _ROBOT_SUFFIXES or not any(b in real.parents for b in bases):
         raise PlanError(f'{refused} ({", ".join(dirs)}).')
     return str(real)
+
+
+def _bare_system(system: str, overrides: PlannerOverrides) -> str:
+    """
+    Return the model reference of a request's bare ``system``: a built-in id, or the file of
+    a user's system (the node's robot's system, an id on GAIT_SYSTEM_PATH, or a file in an
+    allowed directory).
+
+    :raises PlanError: On an unknown id, or a file path outside the allowed directories
+        (refused before anything is read).
+    """
+    if system in SYSTEM_IDS:
+        return system
+    if overrides.robot:  # the running robot's own system, by its id
+        try:
+            config = load_config(overrides.robot, overrides)
+        except PlanError:
+            pass
+        else:
+            if system == config.system_id:
+                return config.system
+    if is_file_reference(system) or '\x00' in system:
+        system = _allowed_file(
+            system, overrides.allowed_robot_dirs,
+            f'system: {elide(system)} is not a system id; a request names its system by id '
+            f'({_known()}); a description file is refused unless it is absolute and in a '
+            "directory of the planner's parameter allowed_robot_dirs")
+    try:
+        source = resolve_system(system)
+    except ModelError as exc:
+        if is_file_reference(system):
+            raise PlanError(f'system: {elide(str(exc), MESSAGE_LIMIT // 2, quote=False)}') \
+                from exc
+        raise PlanError(f'system: unknown system {elide(system)}; {_known(system)}.') from exc
+    return source.id if source.builtin else str(source.path)
 
 
 def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
@@ -135,7 +185,7 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
         raise PlanError(f'give a robot or a system; {_known()}.')
     if robot:
         config = load_config(robot, overrides)
-        if system and system != config.system:
+        if system and system not in (config.system, config.system_id):
             raise PlanError(f'system: robot {config.robot!r} is a {config.system!r}, not '
                             f'{elide(system)}; give one of robot and system.')
         return Target(
@@ -144,9 +194,7 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
             overrides.default_period or config.planner.default_period,
             overrides.knot_spacing or config.planner.knot_spacing,
             overrides.max_cycles or config.planner.max_cycles)
-    if system not in known_systems():
-        raise PlanError(f'system: unknown system {elide(system)}; {_known(system)}.')
-    return Target('', system, (), None, None, overrides.default_period or _BARE_PERIOD,
+    return Target('', _bare_system(system, overrides), (), None, None, overrides.default_period or _BARE_PERIOD,
                   overrides.knot_spacing or _BARE_SPACING,
                   overrides.max_cycles or _BARE_MAX_CYCLES)
 
@@ -172,7 +220,7 @@ def for_running_robot(request: PlanRequest, overrides: PlannerOverrides) -> Plan
     if request.robot and request.robot not in (own, config.robot):
         raise PlanError(f'robot: the suite runs robot {config.robot!r}, not '
                         f'{elide(request.robot)}: {elsewhere}')
-    if request.system and request.system != config.system:
+    if request.system and request.system not in (config.system, config.system_id):
         raise PlanError(f'system: the running robot {config.robot!r} is a {config.system!r}, '
                         f'not {elide(request.system)}: {elsewhere}')
     return replace(request, robot=own, system='')

@@ -76,11 +76,12 @@ class MockBridgeNode(Node):
         if not robot:
             raise SystemExit('mock_bridge: parameter robot is required '
                              '(--ros-args -p robot:=sim_vi_snakeboard)')
-        from gait_mechanics.model import load_model  # sympy: imported once the node starts
+        # sympy: imported once the node starts; built-ins and user systems alike
+        from gait_mechanics.registry import load_system
 
         self.config = load_robot(robot)
-        model = load_model(self.config.system, params=dict(self.config.parameters) or None,
-                           parameter_set=self.config.parameter_set)
+        model = load_system(self.config.system, params=dict(self.config.parameters) or None,
+                            parameter_set=self.config.parameter_set)
         self.group_name = model.group.name
         joints = self.config.joints
         joint_map = JointMap(

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from gait_common.hardware_schema import HardwareConfig, parse_hardware
-from gait_common.text import brief
+from gait_common.text import brief, elide
 from gait_common.validation import check_number, fail, key_label, Section
 from gait_mechanics.catalog import SYSTEM_IDS
 
@@ -235,8 +235,20 @@ def _system_reference(system: str, path: Path | None) -> str:
     try:
         source = resolve_system(given)
     except ModelError as exc:
-        raise fail('system', str(exc).splitlines()[0].rstrip('.')) from None
+        if not is_file_reference(given):
+            raise fail('system', f'unknown system {brief(system)}; known systems: '
+                       f'{", ".join(known_systems())} (files are looked for on '
+                       'GAIT_SYSTEM_PATH, or give a description file)') from None
+        raise fail('system', elide(str(exc).splitlines()[0].rstrip('.'), 300,
+                                   quote=False)) from None
     return source.id if source.builtin else str(source.path)
+
+
+def known_systems() -> tuple[str, ...]:
+    """Return the system ids a robot file may name: built-ins, then GAIT_SYSTEM_PATH's."""
+    from gait_mechanics.registry import list_systems
+
+    return tuple(s.id for s in list_systems(errors=[]))
 
 
 def _description(system: str) -> Any:
@@ -247,7 +259,8 @@ def _description(system: str) -> Any:
     try:
         return system_facts(system)
     except ModelError as exc:
-        raise fail('system', str(exc).splitlines()[0].rstrip('.')) from None
+        raise fail('system', elide(str(exc).splitlines()[0].rstrip('.'), 300,
+                                   quote=False)) from None
 
 
 def _parameter_set(top: Section, description: Any) -> str | None:

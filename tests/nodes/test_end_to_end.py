@@ -8,10 +8,12 @@ trajectory's start and end stamps (within 2 % with zero actuator lag).
 """
 
 from itertools import pairwise
+import json
 import math
 import queue
 import shutil
 import signal
+import subprocess
 import threading
 import time
 
@@ -667,3 +669,87 @@ def test_execute_timeout_bounds_the_whole_execution(spawn, ros_domain_id, rclpy_
     finally:
         probe.close()
     suite.stop(timeout=20.0)
+
+
+# --- a user's system (issue 12) ---------------------------------------------------------
+#: The gait: a travelling wave about the bent shape (1, 1, -1, -1), away from the singular
+#: shapes (the straight snake has three parallel wheel axles).
+GAITS = """\
+system: wheeled_chain5
+gaits:
+  - name: wave
+    description: travelling wave about the bent shape (1, 1, -1, -1)
+    expressions: ['1 + 0.3*sin(t)', '1 + 0.3*sin(t - pi/3)', '-1 + 0.3*sin(t - 2*pi/3)',
+                  '-1 + 0.3*sin(t - pi)']
+"""
+
+#: The shortest complete robot file for it (docs/systems.md shows the same).
+ROBOT = """\
+robot: snake5_robot
+system: snake5.yaml               # the description file, beside this one
+joints:                           # joint = offset + alpha: joint 0 is the bent shape
+  - {name: j1, base_variable: alpha1, offset: -1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j2, base_variable: alpha2, offset: -1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j3, base_variable: alpha3, offset: 1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j4, base_variable: alpha4, offset: 1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+hardware: {protocol: mock}
+"""
+
+
+def _tool(name):
+    exe = shutil.which(name)
+    assert exe, f'{name} is not on PATH (run the tests with scripts/env)'
+    return exe
+
+
+def test_a_generated_five_link_wheeled_snake_plans_and_executes_on_the_twin(
+        tmp_path, spawn, ros_domain_id, rclpy_context, wait_until):
+    """
+    A five-link wheeled snake made with ``gaitplan new chain``, a gait file and a robot file
+    beside it, ``gaitctl up DIR/robot.yaml`` (mock) and ``gaitctl execute`` of one cycle: no
+    package code edited. The reference is the test's own /odom relative pose over the
+    published trajectory against the planner's prediction (within 2 %).
+    """
+    robot_dir = tmp_path / 'my_robot'
+    robot_dir.mkdir()
+    made = subprocess.run([_tool('gaitplan'), 'new', 'chain', '--links', '5', '--kind',
+                           'wheeled', '--out', str(robot_dir / 'snake5.yaml')],
+                          capture_output=True, text=True, timeout=60, check=False)
+    assert made.returncode == 0, made.stderr
+    (robot_dir / 'snake5.gaits.yaml').write_text(GAITS)
+    (robot_dir / 'snake5_robot.yaml').write_text(ROBOT)
+    # Four base variables: the numeric route derives it (a symbolic inverse of a 5-link
+    # chain's constraints takes minutes), and the CLI says so.
+    derived = subprocess.run([_tool('gaitplan'), 'derive', str(robot_dir / 'snake5.yaml')],
+                             capture_output=True, text=True, timeout=120, check=False)
+    assert derived.returncode == 0, derived.stderr
+    assert 'numeric' in derived.stdout, derived.stdout
+
+    suite = spawn([_tool('gaitctl'), 'up', str(robot_dir / 'snake5_robot.yaml'), '--mock'])
+    probe = Probe(rclpy_context, name='user_system_probe')
+    try:
+        wait_until(lambda: probe.client.wait_for_server(timeout_sec=0.5), 60,
+                   what='the planner of the user robot')
+        wait_until(lambda: probe.joints, 60, what='/joint_states from the mock bridge')
+        # The robot's own system by its id (the description's), one cycle, as a user types.
+        run = subprocess.run([_tool('gaitctl'), 'execute', 'wheeled_chain5', 'wave',
+                              '--cycles', '1', '--period', '4', '--json'],
+                             capture_output=True, text=True, timeout=120, check=False)
+        assert run.returncode == 0, run.stdout + run.stderr
+        traj = probe.trajectories[-1]
+        assert list(traj.joint_names) == ['j1', 'j2', 'j3', 'j4']
+        t0, t, _ = _trajectory_table(traj)
+        end = t0 + t[-1]
+        wait_until(lambda: probe.odom and _sec(probe.odom[-1].header.stamp) > end, 10,
+                   what='odometry past the end')
+        result = json.loads(run.stdout)
+        predicted = np.array(result['predicted_net_displacement'])
+        measured = probe.relative('SE(2)', t0, end)
+        assert np.linalg.norm(predicted[:2]) > 0.05, predicted  # it does move
+        assert np.linalg.norm(measured - predicted) <= 0.02 * np.linalg.norm(predicted), \
+            (measured, predicted)
+        assert suite.alive()
+    finally:
+        probe.close()
+    suite.stop(timeout=20.0)
+    assert suite.popen.returncode == 0, suite.output()

@@ -154,7 +154,7 @@ def _bare_system(system: str, overrides: PlannerOverrides) -> str:
         except PlanError:
             pass
         else:
-            if system == config.system_id:
+            if system in (config.system_id, config.system):
                 return config.system
     if is_file_reference(system) or '\x00' in system:
         system = _allowed_file(
@@ -186,7 +186,7 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
     if robot:
         config = load_config(robot, overrides)
         if system and system not in (config.system, config.system_id):
-            raise PlanError(f'system: robot {config.robot!r} is a {config.system!r}, not '
+            raise PlanError(f'system: robot {config.robot!r} is a {config.system_id!r}, not '
                             f'{elide(system)}; give one of robot and system.')
         return Target(
             config.robot, config.system, tuple(sorted(config.parameters.items())),
@@ -221,6 +221,6 @@ def for_running_robot(request: PlanRequest, overrides: PlannerOverrides) -> Plan
         raise PlanError(f'robot: the suite runs robot {config.robot!r}, not '
                         f'{elide(request.robot)}: {elsewhere}')
     if request.system and request.system not in (config.system, config.system_id):
-        raise PlanError(f'system: the running robot {config.robot!r} is a {config.system!r}, '
+        raise PlanError(f'system: the running robot {config.robot!r} is a {config.system_id!r}, '
                         f'not {elide(request.system)}: {elsewhere}')
     return replace(request, robot=own, system='')

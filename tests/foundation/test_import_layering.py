@@ -16,6 +16,7 @@ from __future__ import annotations
 import ast
 from dataclasses import dataclass
 import json
+import os
 from pathlib import Path
 import subprocess
 import sys
@@ -317,3 +318,32 @@ def test_loading_a_robot_file_pulls_in_no_sympy() -> None:
     assert out.returncode == 0, out.stderr[-2000:]
     loaded = set(json.loads(out.stdout.splitlines()[-1]))
     assert 'gait_mechanics' in loaded and 'sympy' not in loaded, sorted(loaded)
+
+
+def test_loading_a_robot_file_of_a_users_system_pulls_in_no_sympy(tmp_path: Path) -> None:
+    """
+    A robot file naming a description file (relative to itself) is checked against the
+    file's base variables and parameters read from its YAML: no derivation, no sympy, even
+    with a cold cache.
+    """
+    from gait_mechanics.chains import chain_text
+
+    (tmp_path / 'snake5.yaml').write_text(chain_text(5, 'wheeled'))
+    limits = '{position: [-3, 3], velocity: 10, acceleration: 100}'
+    joints = ''.join(f'  - {{name: j{i}, base_variable: alpha{i}, limits: {limits}}}\n'
+                     for i in range(1, 5))
+    robot = tmp_path / 'snake5_robot.yaml'
+    robot.write_text('robot: snake5_robot\nsystem: snake5.yaml\njoints:\n' + joints
+                     + 'hardware: {protocol: mock}\n')
+    code = ('import json, sys\n'
+            'from gait_common.robot_config import load_robot\n'
+            f'config = load_robot({str(robot)!r})\n'
+            'assert config.system_id == "wheeled_chain5", config\n'
+            'print(json.dumps(sorted({m.split(".")[0] for m in sys.modules})))\n')
+    env = {**os.environ, 'GAIT_PLANNER_CACHE': str(tmp_path / 'empty_cache')}
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, check=False, cwd='/', env=env)
+    assert out.returncode == 0, out.stderr[-2000:]
+    loaded = set(json.loads(out.stdout.splitlines()[-1]))
+    assert 'gait_mechanics' in loaded and 'sympy' not in loaded, sorted(loaded)
+    assert not (tmp_path / 'empty_cache').exists()  # nothing derived

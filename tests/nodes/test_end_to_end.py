@@ -688,10 +688,14 @@ ROBOT = """\
 robot: snake5_robot
 system: snake5.yaml               # the description file, beside this one
 joints:                           # joint = offset + alpha: joint 0 is the bent shape
-  - {name: j1, base_variable: alpha1, offset: -1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
-  - {name: j2, base_variable: alpha2, offset: -1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
-  - {name: j3, base_variable: alpha3, offset: 1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
-  - {name: j4, base_variable: alpha4, offset: 1, limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j1, base_variable: alpha1, offset: -1,
+     limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j2, base_variable: alpha2, offset: -1,
+     limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j3, base_variable: alpha3, offset: 1,
+     limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
+  - {name: j4, base_variable: alpha4, offset: 1,
+     limits: {position: [-3, 3], velocity: 10, acceleration: 100}}
 hardware: {protocol: mock}
 """
 

@@ -194,7 +194,8 @@ def resolve(robot: str, system: str, overrides: PlannerOverrides) -> Target:
             overrides.default_period or config.planner.default_period,
             overrides.knot_spacing or config.planner.knot_spacing,
             overrides.max_cycles or config.planner.max_cycles)
-    return Target('', _bare_system(system, overrides), (), None, None, overrides.default_period or _BARE_PERIOD,
+    return Target('', _bare_system(system, overrides), (), None, None,
+                  overrides.default_period or _BARE_PERIOD,
                   overrides.knot_spacing or _BARE_SPACING,
                   overrides.max_cycles or _BARE_MAX_CYCLES)
 

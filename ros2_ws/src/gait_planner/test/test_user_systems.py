@@ -137,8 +137,9 @@ def test_a_robot_file_names_its_description_file_relative_to_itself(dirs, monkey
         # An ExecuteGait goal naming it runs on the robot.
         goal = PLANNER.with_overrides(own).for_running_robot(P.PlanRequest(system=system))
         assert goal.robot == str(robot) and goal.system == ''
-    assert "is a 'wheeled_chain5', not 'wheeled_chain6'" in _error(PLANNER.with_overrides(own).for_running_robot,
-                                          P.PlanRequest(system='wheeled_chain6'))
+    message = _error(PLANNER.with_overrides(own).for_running_robot,
+                     P.PlanRequest(system='wheeled_chain6'))
+    assert "is a 'wheeled_chain5', not 'wheeled_chain6'" in message
     assert [g.name for g in PLANNER.with_overrides(own).list_gaits('', 'wheeled_chain5')
             .gaits] == ['wave']
     assert 'is a ' in _error(_plan, own, robot=str(robot), system='trikke', gait='wave')

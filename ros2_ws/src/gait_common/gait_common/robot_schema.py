@@ -236,9 +236,10 @@ def _system_reference(system: str, path: Path | None) -> str:
         source = resolve_system(given)
     except ModelError as exc:
         if not is_file_reference(given):
-            raise fail('system', f'unknown system {brief(system)}; known systems: '
-                       f'{", ".join(known_systems())} (files are looked for on '
-                       'GAIT_SYSTEM_PATH, or give a description file)') from None
+            known = elide(', '.join(known_systems()), 300, quote=False)
+            raise fail('system', f'unknown system {brief(system)}; known systems: {known} '
+                       '(files are looked for on GAIT_SYSTEM_PATH, or give a description '
+                       'file)') from None
         raise fail('system', elide(str(exc).splitlines()[0].rstrip('.'), 300,
                                    quote=False)) from None
     return source.id if source.builtin else str(source.path)

@@ -198,9 +198,9 @@ def _plain_facts(data: Any) -> Any:
             not isinstance(raw_params, list) or not isinstance(raw_sets, dict):
         return None
     params = []
+    keys = {'name', 'default', 'unit', 'meaning', 'positive'}
     for item in raw_params:
-        if not isinstance(item, dict) or not set(item) <= {'name', 'default', 'unit', 'meaning',
-                                                          'positive'}:
+        if not isinstance(item, dict) or not set(item) <= keys:
             return None
         default = _plain_number(item.get('default'))
         unit, positive = item.get('unit', ''), item.get('positive', True)

@@ -139,9 +139,10 @@ def _allowed_file(text: str, allowed_dirs: tuple[str, ...], refused: str) -> str
 
 def _bare_system(system: str, overrides: PlannerOverrides) -> str:
     """
-    Return the model reference of a request's bare ``system``: a built-in id, or the file of
-    a user's system (the node's robot's system, an id on GAIT_SYSTEM_PATH, or a file in an
-    allowed directory).
+    Return the model reference of a request's bare ``system``.
+
+    That is a built-in id, or the file of a user's system: the node's robot's system, an id
+    on GAIT_SYSTEM_PATH, or a description file in an allowed directory.
 
     :raises PlanError: On an unknown id, or a file path outside the allowed directories
         (refused before anything is read).

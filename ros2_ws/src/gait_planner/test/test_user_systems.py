@@ -1,6 +1,8 @@
 """
-Users' systems on the planner side (issue 12): description files and GAIT_SYSTEM_PATH ids in
-robot files and requests, and the one rule for files a request names (no ROS).
+Users' systems on the planner side (issue 12), no ROS.
+
+Description files and GAIT_SYSTEM_PATH ids in robot files and requests, and the one rule for
+files a request names.
 
 The description is a generated five-link wheeled chain (``gait_mechanics.chains``), its gait
 file a travelling wave about the bent shape (1, 1, -1, -1) (the straight chain is singular:

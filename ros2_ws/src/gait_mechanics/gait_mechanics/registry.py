@@ -131,10 +131,15 @@ def resolve_system(system: str) -> SystemSource:
         return SystemSource(sid, str(path), path)
     if system in SYSTEM_IDS:
         return SystemSource(system, 'built-in')
-    matches = [s for s in list_systems(errors=[]) if s.id == system]
+    errors: list[str] = []
+    systems = list_systems(errors=errors)
+    twice = [e for e in errors if f'id {system!r} is also defined by' in e]
+    if twice:  # two files with this id on the path: refused, never the first one taken
+        raise ModelError(twice[0])
+    matches = [s for s in systems if s.id == system]
     if matches:
         return matches[0]
-    known = [s.id for s in list_systems(errors=[])]
+    known = [s.id for s in systems]
     raise ModelError(f'unknown system {system!r}; known systems: {", ".join(known)} (files '
                      f'are looked for on {ENV_VAR}).')
 

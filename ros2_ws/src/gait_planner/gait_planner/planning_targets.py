@@ -166,7 +166,7 @@ def _bare_system(system: str, overrides: PlannerOverrides) -> str:
     try:
         source = resolve_system(system)
     except ModelError as exc:
-        if is_file_reference(system):
+        if is_file_reference(system) or not str(exc).startswith('unknown system'):
             raise PlanError(f'system: {elide(str(exc), MESSAGE_LIMIT // 2, quote=False)}') \
                 from exc
         raise PlanError(f'system: unknown system {elide(system)}; {_known(system)}.') from exc

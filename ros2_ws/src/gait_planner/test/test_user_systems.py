@@ -118,6 +118,10 @@ def test_a_user_system_id_on_the_search_path_plans(tmp_path, monkeypatch):
     assert plan.system == str(on_path / 'snake5.yaml')
     message = _error(_plan, system='wheeled_chain6', gait='wave')
     assert "unknown system 'wheeled_chain6'" in message and 'wheeled_chain5' in message
+    # A second file with the same id on the path: the id is ambiguous and refused.
+    (on_path / 'copy.yaml').write_text((on_path / 'snake5.yaml').read_text())
+    message = _error(_plan, system='wheeled_chain5', gait='wave')
+    assert 'is also defined by' in message and 'copy.yaml' in message, message
 
 
 def test_a_robot_file_names_its_description_file_relative_to_itself(dirs, monkeypatch):

@@ -235,7 +235,7 @@ def _system_reference(system: str, path: Path | None) -> str:
     try:
         source = resolve_system(given)
     except ModelError as exc:
-        if not is_file_reference(given):
+        if not is_file_reference(given) and str(exc).startswith('unknown system'):
             known = elide(', '.join(known_systems()), 300, quote=False)
             raise fail('system', f'unknown system {brief(system)}; known systems: {known} '
                        '(files are looked for on GAIT_SYSTEM_PATH, or give a description '

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from gait_common.robot_config import is_robot_path, load_robot
+from gait_common.twin_schema import twin_model
 
 __all__ = ['BRIDGE_NODES', 'SUITE_NODES', 'NodeSpec', 'is_true', 'suite_nodes']
 
@@ -55,7 +56,7 @@ def is_true(text: str) -> bool:
 
 
 def suite_nodes(robot: str, *, mock: bool = False, port: str = '', lag: float = 0.0,
-                rate: float = 100.0, record: str = '') -> list[NodeSpec]:
+                rate: float = 100.0, record: str = '', twin: str = '') -> list[NodeSpec]:
     """
     Return the suite's nodes for a robot (an id or a robot file's path).
 
@@ -63,6 +64,7 @@ def suite_nodes(robot: str, *, mock: bool = False, port: str = '', lag: float = 
     :param port: The serial port override of the real bridge ('' = the file's; not passed to
         the mock bridge).
     :param lag: The mock bridge's actuator lag (s).
+    :param twin: The mock bridge's twin, reduced or mujoco ('' = the robot file's).
     :param rate: The executor's command rate (Hz).
     :param record: A bag directory: add a recorder of the suite topics ('' = none).
     :raises RobotConfigError: On an unknown robot or an invalid file (naming the file and key).
@@ -75,8 +77,11 @@ def suite_nodes(robot: str, *, mock: bool = False, port: str = '', lag: float = 
                  {'robot': ref, 'rate_hz': float(rate)}),
     ]
     if mock or config.is_mock:
+        mock_parameters: dict[str, str | float | bool] = {'robot': ref, 'lag': float(lag)}
+        if twin:
+            mock_parameters['twin'] = twin_model(twin, 'twin')
         nodes.append(NodeSpec('mock_bridge', 'servo_bridge', 'mock_bridge_node', 'mock_bridge',
-                              {'robot': ref, 'lag': float(lag)}))
+                              mock_parameters))
     else:
         parameters: dict[str, str | float | bool] = {'robot': ref}
         if port:

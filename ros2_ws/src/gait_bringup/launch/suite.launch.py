@@ -28,13 +28,13 @@ def _nodes(context, *args, **kwargs):
 
     nodes = suite_nodes(value('robot'), mock=is_true(value('mock')), port=value('port'),
                         rate=float(value('rate_hz')), lag=float(value('lag')),
-                        record=value('record'))
+                        record=value('record'), twin=value('twin'))
     return [Node(package=node.package, executable=node.executable, name=node.name,
                  output='screen', parameters=[dict(node.parameters)]) for node in nodes]
 
 
 def generate_launch_description():
-    """Return the launch description (arguments robot, mock, port, rate_hz, lag, record)."""
+    """Return the launch description (arguments robot, mock, port, rate_hz, lag, twin, record)."""
     return LaunchDescription([
         DeclareLaunchArgument('robot', description='robot configuration id or file path'),
         DeclareLaunchArgument('mock', default_value='false',
@@ -45,6 +45,9 @@ def generate_launch_description():
                               description='executor command rate (Hz)'),
         DeclareLaunchArgument('lag', default_value='0.0',
                               description='mock bridge actuator lag (s)'),
+        DeclareLaunchArgument('twin', default_value='',
+                              description="mock bridge twin: reduced or mujoco (empty: the "
+                                          "robot file's)"),
         DeclareLaunchArgument('record', default_value='',
                               description='also record the suite topics into a rosbag2 bag '
                                           'at this directory (empty: no recorder)'),

@@ -4,8 +4,9 @@ The robot-file schema: what a robot file holds, checked against its system.
 A file names the mechanics-core system the robot is a model of (and its parameter set and
 overrides), the joints (one per base variable, with the map ``joint = offset + direction *
 scale * base_variable`` and position, velocity and acceleration limits), optional planner
-settings and the ``hardware`` section (:mod:`gait_common.hardware_schema`: the protocol, and
-for a serial controller its port, channels or motors).
+settings, the ``hardware`` section (:mod:`gait_common.hardware_schema`: the protocol, and
+for a serial controller its port, channels or motors) and the optional ``twin`` section
+(:mod:`gait_common.twin_schema`: the mock bridge's twin, reduced or MuJoCo, and its physics).
 
 The file is checked against its system before anything uses it: each joint names one of the
 system's base variables (the joints are kept in the system's base-variable order, whatever
@@ -30,6 +31,7 @@ from typing import Any
 
 from gait_common.hardware_schema import HardwareConfig, parse_hardware
 from gait_common.text import brief
+from gait_common.twin_schema import parse_twin, TwinSettings
 from gait_common.validation import check_number, fail, key_label, Section
 from gait_mechanics.catalog import SYSTEM_IDS
 
@@ -57,7 +59,7 @@ PARAMETER_RANGE: tuple[float, float] = (1e-3, 1e3)
 MAX_MAGNITUDE = 1e6
 
 _TOP_KEYS = frozenset({'robot', 'description', 'system', 'parameter_set', 'parameters',
-                       'joints', 'planner', 'hardware'})
+                       'joints', 'planner', 'hardware', 'twin'})
 _JOINT_KEYS = frozenset({'name', 'base_variable', 'scale', 'offset', 'direction', 'limits'})
 _LIMIT_KEYS = frozenset({'position', 'velocity', 'acceleration'})
 _PLANNER_KEYS = frozenset({'default_period', 'knot_spacing', 'max_cycles'})
@@ -124,6 +126,7 @@ class RobotConfig:
     joints: tuple[JointConfig, ...]
     planner: PlannerSettings
     hardware: HardwareConfig
+    twin: TwinSettings = field(default_factory=TwinSettings)
     path: Path | None = field(default=None, compare=False)
 
     @property
@@ -314,4 +317,5 @@ def parse_robot(data: Any, *, path: Path | None = None) -> RobotConfig:
         joints=ordered,
         planner=planner,
         hardware=hardware,
+        twin=parse_twin(top),
         path=path)

@@ -838,7 +838,10 @@ class PhysicsTwin:
     MuJoCo stepped by stamped joint commands: the backend a mock bridge can wrap (no ROS).
 
     Between two commands each servo tracks the last command extrapolated with its velocity
-    (``r + r_dot (t - stamp)``, a first-order hold, as a servo with velocity feed-forward).
+    (``r + r_dot (t - stamp)``, a first-order hold, as a servo with velocity feed-forward);
+    :meth:`follow` instead tracks the cubic Hermite from the last command to the new one
+    (for a bridge that advances when the next command has arrived).
+    :meth:`body_velocity` is the fiber's body velocity, for odometry.
     Starts at g = e at rest with shape ``r0``. ``snapshot``/``restore`` save and rewind the
     whole simulation state (for a bridge that revises motion made without commands).
     """
@@ -872,6 +875,7 @@ class PhysicsTwin:
         self._g = _fiber_coords(self.physics, _fiber_matrix(self.physics, self.data, r0),
                                 self.model.group)
         self._g_raw = self._g.copy()
+        self._scratch: Any = None
 
     @property
     def time(self) -> float:
@@ -881,27 +885,67 @@ class PhysicsTwin:
     def command(self, time: float, positions: Sequence[float],
                 velocities: Sequence[float]) -> PhysicsState:
         """Advance to ``time`` under the previous command, then take this one."""
+        p, v = self._checked(positions, velocities)
         state = self.advance(time)
+        self._cmd = (float(time), p, v)
+        return state
+
+    def follow(self, time: float, positions: Sequence[float],
+               velocities: Sequence[float]) -> PhysicsState:
+        """
+        Advance to ``time`` along the cubic Hermite from the previous command to this one.
+
+        The servos track the cubic with the previous command's (position, velocity) at its
+        stamp and this command's at ``time`` (as the reduced twin interpolates a command
+        stream whose next sample has arrived), then this command is taken.
+        """
+        p1, v1 = self._checked(positions, velocities)
+        t0, p0, v0 = self._cmd
+        span = float(time) - t0
+        if span > 0.0:
+            self.advance(time, target=(p0, v0, p1, v1, span))
+        self._cmd = (float(time), p1, v1)
+        return self.state()
+
+    def _checked(self, positions: Sequence[float], velocities: Sequence[float]
+                 ) -> tuple[np.ndarray, np.ndarray]:
         p = np.asarray(positions, dtype=float).ravel()
         v = np.asarray(velocities, dtype=float).ravel()
         if p.size != self._adr.size or v.size != self._adr.size or \
                 not (np.all(np.isfinite(p)) and np.all(np.isfinite(v))):
             raise GaitError(f'a command needs {self._adr.size} finite positions and '
                             'velocities.')
-        self._cmd = (float(time), p, v)
-        return state
+        return p, v
 
-    def advance(self, time: float) -> PhysicsState:
-        """Step until the simulated time reaches ``time`` (not past it by a step)."""
+    def advance(self, time: float, *, target: tuple[Any, ...] | None = None
+                ) -> PhysicsState:
+        """
+        Step until the simulated time reaches ``time`` (not past it by a step).
+
+        :param target: ``(p0, v0, p1, v1, T)``: track the cubic Hermite from the last
+            command's stamp instead of its first-order hold (see :meth:`follow`).
+        """
+        from gait_mechanics.interpolation import cubic_hermite
+
         mj, data, mujoco = self.physics.model, self.data, self._mujoco
         t0, p, v = self._cmd
         dt = self.physics.timestep
         n = math.floor((float(time) - data.time) / dt + 1e-9)
         stride = max(1, int(0.01 / dt))
+        if n > 0:
+            tc = data.time + dt * np.arange(n) - t0
+            if target is None:
+                u = p[:, None] + v[:, None] * tc[None, :]
+                du = np.repeat(v[:, None], n, axis=1)
+            else:
+                p0, v0, p1, v1, span = target
+                s = np.clip(tc, 0.0, span)[None, :]
+                u, du, _ = cubic_hermite(p0[:, None], v0[:, None], p1[:, None], v1[:, None],
+                                         span, s)
+            u, du = u[self._k], du[self._k]
         for i in range(1, n + 1):
-            tc = data.time - t0
-            data.ctrl[self._p] = (p + v * tc)[self._k]
-            data.ctrl[self._v] = v[self._k]
+            data.ctrl[self._p] = u[:, i - 1]
+            data.ctrl[self._v] = du[:, i - 1]
             mujoco.mj_step(mj, data)
             if i % stride == 0 or i == n:
                 self._read_fiber()
@@ -927,6 +971,34 @@ class PhysicsTwin:
         """Return the current state."""
         return PhysicsState(float(self.data.time), np.array(self.data.qpos[self._adr]),
                             np.array(self.data.qvel[self._dof]), self._g.copy())
+
+    def body_velocity(self) -> np.ndarray:
+        """
+        Return the body velocity xi = g^-1 g_dot of the fiber now (the description's body frame).
+
+        A central difference of the fiber read back at the configuration moved by
+        ``+-eps qvel`` (MuJoCo's own kinematics): (v_x, v_y, omega) for SE(2), (omega,) for
+        SO(2), the body angular velocity for SO(3).
+        """
+        mujoco, mj = self._mujoco, self.physics.model
+        if self._scratch is None:
+            self._scratch = mujoco.MjData(mj)
+        scratch, eps = self._scratch, 1e-6
+        G = []
+        for s in (-eps, eps):
+            scratch.qpos[:] = self.data.qpos
+            mujoco.mj_integratePos(mj, scratch.qpos, self.data.qvel, s)
+            mujoco.mj_kinematics(mj, scratch)
+            G.append(_fiber_matrix(self.physics, scratch, scratch.qpos[self._adr]))
+        D = np.linalg.solve(G[0], G[1])  # g(-eps)^-1 g(+eps) = exp(2 eps xi)
+        if self.physics.group == 'SE(2)':
+            xi = [D[0, 3], D[1, 3], math.atan2(D[1, 0], D[0, 0])]
+        elif self.physics.group == 'SO(2)':
+            xi = [math.atan2(D[1, 0], D[0, 0])]
+        else:
+            W = 0.5 * (D[:3, :3] - D[:3, :3].T)
+            xi = [W[2, 1], W[0, 2], W[1, 0]]
+        return np.asarray(xi, dtype=float) / (2.0 * eps)
 
     def snapshot(self) -> tuple[Any, ...]:
         """Return everything needed to rewind to now."""

@@ -6,8 +6,11 @@ name); publishes ``/joint_states`` (simulated joints: first-order lag ``lag`` se
 ideal, within the robot's limits) and ``/odom`` (nav_msgs/Odometry: the body pose integrated
 with the mechanics core from the simulated joint trajectory, momentum included, and the body
 velocity as the twist in the body frame ``base_link``). For SO(2) and SO(3) fibers the pose is
-an orientation (position zero). The physics is in :mod:`servo_bridge.twin`; this node only
-converts messages and keeps time.
+an orientation (position zero). The twin is the reduced one (:mod:`servo_bridge.twin`) or
+MuJoCo (:mod:`servo_bridge.physics_twin`, a multibody model built from the system
+description), chosen by the robot file's ``twin`` section or the ``twin`` parameter; this
+node only converts messages and keeps time. A robot file or twin that cannot be built ends
+the node with one line (``mock_bridge: <file>: <key>: <problem>``).
 """
 
 from __future__ import annotations
@@ -17,6 +20,8 @@ import threading
 from typing import Any
 
 from gait_common.robot_config import load_robot
+from gait_common.robot_file import RobotConfigError
+from gait_common.twin_schema import twin_model
 from gait_common.text import elide
 from gait_common.ros import spin_node, survive
 from gait_mechanics.poses import to_pose_fields, twist_from_body_velocity
@@ -25,6 +30,7 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
+from servo_bridge.physics_twin import PhysicsJointTwin
 from servo_bridge.twin import DigitalTwin, JointMap, TwinError, TwinState
 
 __all__ = ['IDLE_AFTER', 'MockBridgeNode', 'fiber_quaternion', 'main']
@@ -72,13 +78,22 @@ class MockBridgeNode(Node):
             floating_point_range=[FloatingPointRange(from_value=1.0, to_value=1000.0)]))
         self.declare_parameter('odom_frame', 'odom', ParameterDescriptor(read_only=True))
         self.declare_parameter('base_frame', 'base_link', ParameterDescriptor(read_only=True))
+        self.declare_parameter('twin', '', ParameterDescriptor(
+            description='The twin: reduced or mujoco (empty: the robot file\'s twin.model).',
+            read_only=True))
         robot = str(self.get_parameter('robot').value)
         if not robot:
             raise SystemExit('mock_bridge: parameter robot is required '
                              '(--ros-args -p robot:=sim_vi_snakeboard)')
         from gait_mechanics.model import load_model  # sympy: imported once the node starts
 
-        self.config = load_robot(robot)
+        try:
+            self.config = load_robot(robot)
+            override = str(self.get_parameter('twin').value)
+            self.twin_model = twin_model(override, 'parameter twin') if override else \
+                self.config.twin.model
+        except RobotConfigError as exc:
+            raise SystemExit(f'mock_bridge: {exc}') from None
         model = load_model(self.config.system, params=dict(self.config.parameters) or None,
                            parameter_set=self.config.parameter_set)
         self.group_name = model.group.name
@@ -90,9 +105,23 @@ class MockBridgeNode(Node):
             tuple(j.limits.position_max for j in joints),
             tuple(j.limits.velocity for j in joints))
         initial = [min(max(0.0, j.limits.position_min), j.limits.position_max) for j in joints]
-        self.twin = DigitalTwin(model, joint_map, lag=float(self.get_parameter('lag').value),
-                                substep=float(self.get_parameter('substep').value),
-                                initial_joints=initial)
+        self.twin: DigitalTwin | PhysicsJointTwin
+        if self.twin_model == 'mujoco':
+            settings = self.config.twin
+            try:
+                self.twin = PhysicsJointTwin(
+                    self.config.system, joint_map, params=dict(self.config.parameters) or None,
+                    parameter_set=self.config.parameter_set, friction=settings.friction,
+                    timestep=settings.timestep, servo_bandwidth=settings.servo_bandwidth,
+                    initial_joints=initial)
+            except TwinError as exc:
+                where = self.config.path or robot
+                raise SystemExit(f'mock_bridge: {where}: twin mujoco: {exc}') from None
+        else:
+            self.twin = DigitalTwin(model, joint_map,
+                                    lag=float(self.get_parameter('lag').value),
+                                    substep=float(self.get_parameter('substep').value),
+                                    initial_joints=initial)
         self.fiber_coordinates = tuple(model.fiber_coordinates)
         self._lock = threading.Lock()
         self._last_command_wall = -math.inf
@@ -108,8 +137,15 @@ class MockBridgeNode(Node):
         self.twin.advance(self._now())
         self._publish(self.twin.state())
         self.get_logger().info(
-            f'mock bridge for {robot} ({self.config.system}, {self.group_name}), lag '
-            f'{self.twin.lag:g} s')
+            f'mock bridge for {robot} ({self.config.system}, {self.group_name}), twin '
+            f'{self._twin_text()}')
+
+    def _twin_text(self) -> str:
+        if self.twin_model == 'mujoco':
+            s = self.config.twin
+            return f'mujoco (friction {s.friction:g}, step {s.timestep:g} s)'
+        return f'reduced, lag {self.twin.lag:g} s'
+
 
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9

@@ -30,6 +30,7 @@ from typing import Any
 from gait_bringup.gaitctl._ros import find_executable, GaitctlError, ros_node
 from gait_bringup.suite import NodeSpec, SUITE_NODES, suite_nodes
 from gait_common.robot_file import RobotConfigError
+from gait_common.twin_schema import TWIN_MODELS
 
 __all__ = ['DISCOVERY_WAIT', 'SUITE_NODES', 'SUITE_TOPICS', 'node_argv', 'recorder_command',
            'register', 'running_suite', 'suite_commands', 'up']
@@ -54,6 +55,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument('--port', default='', help='serial port override for the real bridge')
     parser.add_argument('--lag', type=float, default=0.0,
                         help='mock bridge actuator lag in seconds (0 = ideal)')
+    parser.add_argument('--twin', choices=TWIN_MODELS, default='',
+                        help="the mock bridge's twin: the reduced equations or MuJoCo "
+                             "(default: the robot file's twin section, else reduced)")
     parser.add_argument('--rate', type=float, default=100.0, help='executor rate in Hz')
     parser.add_argument('--record', default='', metavar='DIR',
                         help='also record the suite topics into a rosbag2 bag at DIR '
@@ -62,7 +66,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
-                   rate: float = 100.0, record: str = '') -> list[tuple[str, list[str]]]:
+                   rate: float = 100.0, record: str = '',
+                   twin: str = '') -> list[tuple[str, list[str]]]:
     """
     Return (role, argv) of the suite's processes for a robot (an id or a file path).
 
@@ -73,7 +78,8 @@ def suite_commands(robot: str, *, mock: bool, port: str = '', lag: float = 0.0,
     :raises GaitctlError: On an unknown robot, an invalid file or a missing executable.
     """
     try:
-        nodes = suite_nodes(robot, mock=mock, port=port, lag=lag, rate=rate, record=record)
+        nodes = suite_nodes(robot, mock=mock, port=port, lag=lag, rate=rate, record=record,
+                            twin=twin)
     except RobotConfigError as exc:
         raise GaitctlError(str(exc)) from exc
     return [(node.role, node_argv(node)) for node in nodes]
@@ -210,7 +216,8 @@ def up(args: argparse.Namespace) -> int:
     try:
         _check_ranges(args)
         commands = suite_commands(args.robot, mock=args.mock, port=args.port, lag=args.lag,
-                                  rate=args.rate, record=args.record)
+                                  rate=args.rate, record=args.record,
+                                  twin=getattr(args, 'twin', ''))
     except GaitctlError as exc:
         print(f'gaitctl up: {exc}', file=sys.stderr)
         return 1

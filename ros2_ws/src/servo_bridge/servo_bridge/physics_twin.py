@@ -76,13 +76,13 @@ class PhysicsJointTwin:
         try:
             physics = build_physics_model(system, params, parameter_set, friction=friction,
                                           timestep=timestep, servo_bandwidth=servo_bandwidth)
+            if len(joints.names) != len(physics.shape_joints):
+                raise TwinError(f'the twin has {len(joints.names)} joints but the model has '
+                                f'{len(physics.shape_joints)} base variables.')
             self._twin = PhysicsTwin(system, self._base(y0), params=params,
                                      parameter_set=parameter_set, physics=physics)
         except (GaitError, ModelError) as exc:
             raise TwinError(str(exc)) from None
-        if len(joints.names) != len(physics.shape_joints):
-            raise TwinError(f'the twin has {len(joints.names)} joints but the model has '
-                            f'{len(physics.shape_joints)} base variables.')
         self.physics = physics
         self.timestep = float(physics.timestep)
         self._error = GaitError

@@ -938,10 +938,13 @@ class PhysicsTwin:
                 u = p[:, None] + v[:, None] * tc[None, :]
                 du = np.repeat(v[:, None], n, axis=1)
             else:
+                # The step grid lags the stamps by up to a step (stamps jitter): a step that
+                # starts before t0 takes the cubic extrapolated there (within O(dt^3) of the
+                # previous segment's), not the cubic's end value. Clamping it to p0 jerked the
+                # servos once per command and moved a wheeled body by percents.
                 p0, v0, p1, v1, span = target
-                s = np.clip(tc, 0.0, span)[None, :]
                 u, du, _ = cubic_hermite(p0[:, None], v0[:, None], p1[:, None], v1[:, None],
-                                         span, s)
+                                         span, tc[None, :])
             u, du = u[self._k], du[self._k]
         for i in range(1, n + 1):
             data.ctrl[self._p] = u[:, i - 1]

@@ -122,3 +122,26 @@ def test_a_description_mujoco_cannot_build_is_a_twin_error(monkeypatch):
                         lambda system, *args, **kw: build(geared, *args, **kw))
     with pytest.raises(TwinError, match='MuJoCo cannot build it'):
         PhysicsJointTwin('trikke', _joints(1))
+
+
+def test_jittered_stamps_at_ros_epoch_times_move_the_body_as_regular_ones():
+    """
+    Stamps as the executor sends them (seconds since 1970, a few ms of jitter) off MuJoCo's
+    1 ms step grid: the same motion as regular stamps from 0, to the interpolation's accuracy.
+    (A servo target clamped to the segment start where the step grid lagged the stamp jerked
+    the servos at every command: 2.5 % more travel of the snakeboard.)
+    """
+    gait = get_gait('vi_snakeboard', 'KD_phi1').with_(period=4.0)
+    rng = np.random.default_rng(3)
+    t = np.linspace(0.0, 4.0, 401)
+    jittered = t + np.concatenate([[0.0], rng.uniform(-0.003, 0.003, t.size - 2), [0.0]])
+    poses = []
+    for origin, stamps in ((0.0, t), (1.8e9, jittered)):
+        twin = PhysicsJointTwin('vi_snakeboard', _joints(2),
+                                initial_joints=OFFSET + GAIN * np.asarray(gait.r(0.0)))
+        for s in stamps:
+            state = twin.command(origin + float(s), OFFSET + GAIN * np.asarray(gait.r(s)),
+                                 GAIN * np.asarray(gait.r_dot(s)))
+        poses.append(state.pose)
+    assert abs(poses[0][0]) > 0.4
+    np.testing.assert_allclose(poses[1], poses[0], atol=2e-4)

@@ -37,6 +37,10 @@ class DemoRun:
     gait: str
     cycles: int
     why: str
+    #: Largest relative difference per cycle for this run (None: the demo's --tolerance).
+    tolerance: float | None = None
+    #: What produced the measured motion.
+    twin: str = 'digital twin'
 
 
 #: The README demo: the thesis' kinodynamic rotation gait (KD phi3 of Table 7.14 with the
@@ -47,6 +51,11 @@ DEFAULT_RUNS: tuple[DemoRun, ...] = (
             'KD phi3 (Table 7.14, erratum 19) on the Ch. 8 robot: rotation towards +theta'),
     DemoRun('lego_pivoting_snake', 'phi1', 3,
             'square gait (Table 7.5, erratum 8): reorientation of the pivoting snake'),
+    # Physics the suite did not derive: MuJoCo on a model built from the description. The
+    # contacts' creep (first order in the 1 ms step) costs 1-1.5 % here (docs/physics.md).
+    DemoRun('sim_vi_snakeboard_mujoco', 'KD_phi1', 2,
+            'KD phi1 (Table 7.14) on the VI snakeboard in MuJoCo: physics, not the reduction',
+            tolerance=0.03, twin='MuJoCo'),
 )
 
 
@@ -158,7 +167,7 @@ def run_one(run: DemoRun, out: Path, tolerance: float) -> dict[str, Any]:
 
 def _print_table(run: DemoRun, summary: dict[str, Any]) -> float:
     coords = summary.get('fiber_coordinates') or []
-    print(f'   per cycle, predicted vs simulated (digital twin) net motion in {coords}:')
+    print(f'   per cycle, predicted vs simulated ({run.twin}) net motion in {coords}:')
     worst = 0.0
     for cycle in summary.get('cycles', []):
         pred, meas = cycle['predicted'], cycle['measured']
@@ -185,11 +194,12 @@ def run_demo(out: Path, runs: tuple[DemoRun, ...], tolerance: float) -> int:
             failures.append(run.robot)
             continue
         worst = _print_table(run, summary)
-        verdict = 'ok' if worst <= tolerance else 'MISMATCH'
-        print(f'   largest difference {100 * worst:.2f} % (tolerance {100 * tolerance:.0f} %): '
+        limit = tolerance if run.tolerance is None else run.tolerance
+        verdict = 'ok' if worst <= limit else 'MISMATCH'
+        print(f'   largest difference {100 * worst:.2f} % (tolerance {100 * limit:.0f} %): '
               f'{verdict}')
         print(f'   bag: {out / run.robot / "bag"}   figures: {out / run.robot / "analysis"}')
-        if worst > tolerance:
+        if worst > limit:
             failures.append(run.robot)
     if failures:
         print(f'demo: FAILED for {", ".join(failures)}', flush=True)

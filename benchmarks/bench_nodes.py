@@ -6,7 +6,8 @@ Benchmarks of the node suite (prints figures; no pass/fail).
    Python loop run in the same benchmark at the same rate (goal: p50 within 1.5x of the bare
    loop), and drift: the change of (arrival - stamp) of /joint_commands between the first and
    the last second of the run (goal < 1 ms), plus ticks against the elapsed time.
-3. Command to /joint_states latency through the mock bridge.
+3. Command to /joint_states latency through the mock bridge, the reduced twin and the MuJoCo
+   twin (``twin:=mujoco``) in the same run, sim_vi_snakeboard at 100 Hz.
 4. From an accepted ExecuteGait goal to the first streamed command of its trajectory: the
    planner, the executor and the mock bridge run as processes; the client notes when the goal
    is accepted and when the first ``/joint_commands`` message that differs from the hold
@@ -201,7 +202,7 @@ def bench_executor(node: object, rates: list[float], duration: float) -> None:
               f'(expected {rate * elapsed:.0f}); arrival - stamp {_ms(delay)}')
 
 
-def bench_mock(node: object, count: int = 1000) -> None:
+def bench_mock(node: object, count: int = 1000, twin: str = 'reduced') -> None:
     """Latency from a /joint_commands message to the /joint_states it causes."""
     from sensor_msgs.msg import JointState
 
@@ -211,8 +212,11 @@ def bench_mock(node: object, count: int = 1000) -> None:
         lambda m: received.setdefault(m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec,
                                       time.perf_counter()), 100)
     pub = node.create_publisher(JointState, '/joint_commands', 100)
-    proc = _start([*_exe('servo_bridge', 'mock_bridge_node'), '--ros-args', '-p',
-                   'robot:=sim_vi_snakeboard'])
+    argv = [*_exe('servo_bridge', 'mock_bridge_node'), '--ros-args', '-p',
+            'robot:=sim_vi_snakeboard']
+    if twin != 'reduced':  # (older trees have no twin parameter)
+        argv += ['-p', f'twin:={twin}']
+    proc = _start(argv)
     try:
         deadline = time.monotonic() + 30.0
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
@@ -230,19 +234,22 @@ def bench_mock(node: object, count: int = 1000) -> None:
         time.sleep(0.5)
     finally:
         _stop(proc)
-    # The mock stamps /joint_states with the twin's time (the command stamp, as a float):
-    # match each command to the reply whose stamp is within 10 us.
+    # The mock stamps /joint_states with the twin's time: the command stamp (as a float) for
+    # the reduced twin, the last step of MuJoCo's 1 ms grid before it for the MuJoCo twin.
+    # Match each command to the reply whose stamp is within 10 us (1.01 ms for MuJoCo).
+    window = 10_000 if twin == 'reduced' else 1_010_000
     keys = np.array(sorted(received))
     lat_list = []
     for k, t in sent.items():
         i = int(np.searchsorted(keys, k))
         for j in (i - 1, i):
-            if 0 <= j < keys.size and abs(int(keys[j]) - k) < 10_000:
+            if 0 <= j < keys.size and abs(int(keys[j]) - k) < window:
                 lat_list.append(received[int(keys[j])] - t)
                 break
     lat = np.array(lat_list)
-    print(f'\n== /joint_commands -> /joint_states through the mock bridge (sim_vi_snakeboard, '
-          f'100 Hz): {lat.size}/{count} answered, {_ms(lat)}, max {1e3 * lat.max():.3f} ms')
+    print(f'\n== /joint_commands -> /joint_states through the mock bridge, {twin} twin '
+          f'(sim_vi_snakeboard, 100 Hz): {lat.size}/{count} answered, {_ms(lat)}, max '
+          f'{1e3 * lat.max():.3f} ms')
 
 
 def bench_execute(node: object, robot: str, goals: int) -> None:
@@ -362,7 +369,8 @@ def main() -> None:
         if 'executor' not in skip:
             bench_executor(node, [float(r) for r in args.rates.split(',')], args.duration)
         if 'mock' not in skip:
-            bench_mock(node)
+            for twin in ('reduced', 'mujoco'):
+                bench_mock(node, twin=twin)
         if 'execute' not in skip:
             bench_execute(node, args.execute_robot, args.goals)
     finally:

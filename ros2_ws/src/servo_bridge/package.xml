@@ -22,12 +22,14 @@
   <depend>geometry_msgs</depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-serial</exec_depend>
+  <!-- optional, pip only (no rosdep key): mujoco, for the MuJoCo twin (gait_mechanics.physics) -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-sympy</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -15,9 +15,9 @@ import pytest
 
 pytest.importorskip('mujoco')
 
-from gait_mechanics.gaits import get_gait  # noqa: E402
-from servo_bridge.physics_twin import PhysicsJointTwin  # noqa: E402
-from servo_bridge.twin import JointMap, TwinError  # noqa: E402
+from gait_mechanics.gaits import get_gait
+from servo_bridge.physics_twin import PhysicsJointTwin
+from servo_bridge.twin import JointMap, TwinError
 
 #: A joint map that is not the identity: joint = 0.3 - 2 base.
 OFFSET, GAIN = 0.3, -2.0
@@ -56,7 +56,7 @@ def test_commands_through_a_joint_map_move_the_body_as_run_physics():
                                atol=2e-3)
     # body velocity (g^-1 g_dot) against central differences of the reported poses
     worst, largest = 0.0, 0.0
-    for a, s, b in zip(states[9::10], states[10::10], states[11::10]):
+    for a, s, b in zip(states[9::10], states[10::10], states[11::10], strict=False):
         d = (b.pose - a.pose) / (b.time - a.time)
         c, n = math.cos(s.pose[2]), math.sin(s.pose[2])
         fd = np.array([c * d[0] + n * d[1], -n * d[0] + c * d[1], d[2]])
@@ -97,7 +97,7 @@ def test_a_late_command_revises_motion_made_without_commands():
 def test_bad_settings_are_twin_errors():
     with pytest.raises(TwinError, match='friction must be a positive finite number'):
         PhysicsJointTwin('trikke', _joints(1), friction=-1.0)
-    with pytest.raises(TwinError, match='timestep must be at most 0.01'):
+    with pytest.raises(TwinError, match=r'timestep must be at most 0\.01'):
         PhysicsJointTwin('trikke', _joints(1), timestep=0.5)
     with pytest.raises(TwinError, match='the twin has 2 joints but the model has 1'):
         PhysicsJointTwin('trikke', _joints(2))

@@ -146,7 +146,6 @@ class MockBridgeNode(Node):
             return f'mujoco (friction {s.friction:g}, step {s.timestep:g} s)'
         return f'reduced, lag {self.twin.lag:g} s'
 
-
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 

@@ -103,7 +103,7 @@ class PhysicsJointTwin:
 
     # --- queries ------------------------------------------------------------------------
     def state(self) -> TwinState:
-        """Return the current state (joint units, the fiber pose and body velocity)."""
+        """Return the current state: joints in joint units, the fiber pose, body velocity."""
         s = self._twin.state()
         return TwinState(self._now(), self._offset + self._gain * s.r, self._gain * s.r_dot,
                          s.g.copy(), self._twin.body_velocity(), np.zeros(0))

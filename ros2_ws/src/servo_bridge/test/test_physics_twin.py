@@ -13,11 +13,11 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip('mujoco')
-
 from gait_mechanics.gaits import get_gait
-from servo_bridge.physics_twin import PhysicsJointTwin
+from servo_bridge.physics_twin import PhysicsJointTwin  # imports mujoco only when built
 from servo_bridge.twin import JointMap, TwinError
+
+pytest.importorskip('mujoco')
 
 #: A joint map that is not the identity: joint = 0.3 - 2 base.
 OFFSET, GAIN = 0.3, -2.0
@@ -126,10 +126,13 @@ def test_a_description_mujoco_cannot_build_is_a_twin_error(monkeypatch):
 
 def test_jittered_stamps_at_ros_epoch_times_move_the_body_as_regular_ones():
     """
-    Stamps as the executor sends them (seconds since 1970, a few ms of jitter) off MuJoCo's
-    1 ms step grid: the same motion as regular stamps from 0, to the interpolation's accuracy.
-    (A servo target clamped to the segment start where the step grid lagged the stamp jerked
-    the servos at every command: 2.5 % more travel of the snakeboard.)
+    Move the body as regular stamps do when the stamps are the executor's.
+
+    Stamps as the executor sends them (seconds since 1970, a few ms of jitter) fall off
+    MuJoCo's 1 ms step grid: the motion is that of regular stamps from 0, to the
+    interpolation's accuracy. (A servo target clamped to the segment start where the step
+    grid lagged the stamp jerked the servos at every command: 2.5 % more travel of the
+    snakeboard.)
     """
     gait = get_gait('vi_snakeboard', 'KD_phi1').with_(period=4.0)
     rng = np.random.default_rng(3)

@@ -79,3 +79,17 @@ def test_bad_twin_values_are_one_line_naming_file_and_key(tmp_path, twin, messag
     assert '\n' not in text
     assert text.startswith(str(path)) or 'bad_twin.yaml' in text.split(':')[0]
     assert re.search(message, text), text
+
+
+def test_suite_nodes_pass_the_twin_override_to_the_mock_bridge_only():
+    from gait_bringup.suite import suite_nodes
+
+    def bridge(**kw):
+        return [n for n in suite_nodes('sim_trikke', **kw) if n.role == 'mock_bridge'][0]
+
+    assert 'twin' not in bridge().parameters  # the robot file decides
+    assert bridge(twin='mujoco').parameters['twin'] == 'mujoco'
+    with pytest.raises(RobotConfigError, match=r"^twin: unknown twin 'bullet'"):
+        suite_nodes('sim_trikke', twin='bullet')
+    real = suite_nodes('lego_kinematic_snake', twin='mujoco')  # the serial bridge: no twin
+    assert all('twin' not in n.parameters for n in real)

@@ -85,7 +85,7 @@ def test_suite_nodes_pass_the_twin_override_to_the_mock_bridge_only():
     from gait_bringup.suite import suite_nodes
 
     def bridge(**kw):
-        return [n for n in suite_nodes('sim_trikke', **kw) if n.role == 'mock_bridge'][0]
+        return next(n for n in suite_nodes('sim_trikke', **kw) if n.role == 'mock_bridge')
 
     assert 'twin' not in bridge().parameters  # the robot file decides
     assert bridge(twin='mujoco').parameters['twin'] == 'mujoco'

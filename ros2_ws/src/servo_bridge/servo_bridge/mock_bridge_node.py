@@ -10,7 +10,9 @@ an orientation (position zero). The twin is the reduced one (:mod:`servo_bridge.
 MuJoCo (:mod:`servo_bridge.physics_twin`, a multibody model built from the system
 description), chosen by the robot file's ``twin`` section or the ``twin`` parameter; this
 node only converts messages and keeps time. A robot file or twin that cannot be built ends
-the node with one line (``mock_bridge: <file>: <key>: <problem>``).
+the node with one line (``mock_bridge: <file>: <key>: <problem>``). The MuJoCo twin takes
+its step, friction and servo bandwidth from the robot file; ``lag`` and ``substep`` are the
+reduced twin's.
 """
 
 from __future__ import annotations
@@ -117,6 +119,10 @@ class MockBridgeNode(Node):
             except TwinError as exc:
                 where = self.config.path or robot
                 raise SystemExit(f'mock_bridge: {where}: twin mujoco: {exc}') from None
+            if float(self.get_parameter('lag').value) > 0.0:
+                self.get_logger().warning(
+                    'lag is ignored by the MuJoCo twin: its servos have their own dynamics '
+                    '(twin.servo_bandwidth of the robot file)')
         else:
             self.twin = DigitalTwin(model, joint_map,
                                     lag=float(self.get_parameter('lag').value),

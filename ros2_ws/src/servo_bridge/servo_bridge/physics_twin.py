@@ -161,7 +161,9 @@ class PhysicsJointTwin:
         t = float(time) - self._origin
         if t > self._twin.time + self.timestep:
             if self._mark is None:
-                self._mark = (self._twin.time, self._twin.snapshot(), self._cmd)
+                # (the last command's stamp: a late command must be newer than it)
+                since = self._twin.time if self._cmd is None else self._cmd[0]
+                self._mark = (since, self._twin.snapshot(), self._cmd)
             hold = self._twin.state().r if self._cmd is None else self._cmd[1]
             try:
                 self._twin.command(self._twin.time, hold, np.zeros_like(hold))

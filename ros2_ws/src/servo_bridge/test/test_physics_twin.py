@@ -148,3 +148,33 @@ def test_jittered_stamps_at_ros_epoch_times_move_the_body_as_regular_ones():
         poses.append(state.pose)
     assert abs(poses[0][0]) > 0.4
     np.testing.assert_allclose(poses[1], poses[0], atol=2e-4)
+
+
+@pytest.mark.parametrize('system', ['floating_snake', 'pivoting_snake', 'kinematic_snake',
+                                    'trikke', 'snakeboard', 'vi_snakeboard',
+                                    'four_link_snake'])
+def test_every_mujoco_robot_file_builds_and_its_joints_follow_a_ramp(system):
+    """The sim_<system>_mujoco files as the bridge builds them: joints from the file's map."""
+    from gait_common.robot_config import load_robot
+
+    config = load_robot(f'sim_{system}_mujoco')
+    joints = config.joints
+    jm = JointMap(tuple(j.name for j in joints), tuple(j.gain for j in joints),
+                  tuple(j.offset for j in joints),
+                  tuple(j.limits.position_min for j in joints),
+                  tuple(j.limits.position_max for j in joints),
+                  tuple(j.limits.velocity for j in joints))
+    start = [min(max(0.0, j.limits.position_min), j.limits.position_max) for j in joints]
+    twin = PhysicsJointTwin(config.system, jm, params=dict(config.parameters) or None,
+                            parameter_set=config.parameter_set,
+                            friction=config.twin.friction, timestep=config.twin.timestep,
+                            initial_joints=start)
+    target = np.array(start) + 0.2
+    for k in range(101):  # 0.2 rad in 0.5 s, smooth, then 0.3 s held
+        s = min(1.0, k / 50)
+        twin.command(100.0 + 0.01 * k, np.array(start) + 0.2 * (3 * s ** 2 - 2 * s ** 3),
+                     np.full(len(start), 0.2 * 6 * (s - s ** 2) / 0.5) if k < 50 else None)
+    state = twin.state()
+    np.testing.assert_allclose(state.joint_positions, target, atol=5e-3)
+    assert np.all(np.isfinite(state.pose)) and np.all(np.isfinite(state.body_velocity))
+    assert len(state.pose) == (1 if system == 'pivoting_snake' else 3)

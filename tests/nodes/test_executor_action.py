@@ -17,6 +17,12 @@ pytestmark = pytest.mark.ros
 JOINT_STATES = '/exec_action_test/joint_states'
 
 
+def rclpy_duration(seconds):
+    from rclpy.duration import Duration
+
+    return Duration(nanoseconds=round(seconds * 1e9))
+
+
 def _duration(t):
     from builtin_interfaces.msg import Duration
 
@@ -163,6 +169,30 @@ def test_a_goal_is_followed_with_desired_actual_and_error_feedback_and_succeeds(
     progress = [m.feedback.progress for m in rig.feedback]
     assert progress == sorted(progress) and progress[-1] <= 1.0
     assert rig.server.sampler.current().positions.tolist() == [1.0, 0.0]
+
+
+def test_a_goal_that_arrives_after_its_stamp_starts_from_its_first_knot(rig):
+    """
+    A goal stamped 1 s in the past (a slow round trip) starts on acceptance from its first
+    knot instead of cutting into its path (a real robot would lunge to catch up); the
+    feedback's start says when, and the trajectory then takes its whole duration.
+    """
+    from action_msgs.msg import GoalStatus
+
+    now = rig.node.get_clock().now()
+    stamp = (now - rclpy_duration(1.0)).to_msg()
+    knots = [(0.5, (0.0, 0.0)), (2.0, (1.5, 0.0))]  # holds 0.5 s at 0, then ramps to 1.5
+    handle = rig.send(rig.Goal(trajectory=_traj(['a', 'b'], knots, stamp=stamp)))
+    rig.spin_until(lambda: len(rig.feedback) >= 3, 5, 'feedback')
+    first = rig.feedback[0].feedback
+    began = first.start.sec + first.start.nanosec * 1e-9
+    sent = now.nanoseconds * 1e-9
+    assert sent - 0.05 <= began <= sent + 1.0, (began, sent)
+    # Still inside the first knot's hold: a late start at the stamp would be 1 s into the
+    # path, at a = 0.5.
+    assert max(abs(m.feedback.desired.positions[0]) for m in rig.feedback[:3]) < 1e-9
+    status, result = rig.result(handle)
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_string
 
 
 def test_a_newer_goal_replaces_the_running_one_and_cancel_holds(rig):

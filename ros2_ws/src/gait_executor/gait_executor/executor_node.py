@@ -31,6 +31,7 @@ reason and the loop goes on.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 import math
 import threading
@@ -38,7 +39,8 @@ import time
 from typing import Any
 
 from gait_executor.loop import FixedRateLoop
-from gait_executor.sampler import JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler
+from gait_executor.sampler import (
+    check_trajectory, JointLimit, Trajectory, TrajectoryPoint, TrajectorySampler)
 from gait_interfaces.action import FollowTrajectory
 from gait_interfaces.msg import ExecutorState
 from gait_common.robot_config import load_robot
@@ -123,6 +125,7 @@ class _Goal:
     goal_time: float
     target: tuple[float, ...] = ()  # commanded positions at the end (the executor's joints)
     target_v: tuple[float, ...] = ()
+    start: float = 0.0  # when the trajectory's time began (ROS time, s)
     ended: tuple[int, str] | None = None
     wake: threading.Event = field(default_factory=threading.Event)
 
@@ -413,6 +416,12 @@ class ExecutorNode(Node):
             self._message = f'rejected: {record.ended[1]}'
             return record
         traj = trajectory_from_msg(request.trajectory, key)
+        now = self._ros_now()
+        if 0.0 < traj.stamp < now and not check_trajectory(traj, self.sampler.joint_names,
+                                                           self.sampler.limits, now):
+            # Late (a slow goal round trip): start now from the first knot, never mid-path.
+            traj = dataclasses.replace(traj, stamp=now)
+        record.start = traj.stamp if traj.stamp > 0.0 else now
         reason = self._install(traj)
         if reason:
             record.end(error_code(reason), reason)
@@ -457,11 +466,14 @@ class ExecutorNode(Node):
         return positions, velocities
 
     def _feedback(self, handle: Any, desired: Any, actual: tuple[list[float], list[float]],
-                  progress: float, paused: bool) -> None:
+                  progress: float, paused: bool, start: float = 0.0) -> None:
         positions, velocities = actual
         fb = FollowTrajectory.Feedback(joint_names=list(self.sampler.joint_names),
                                        progress=float(progress), paused=paused)
         fb.header.stamp = self.get_clock().now().to_msg()
+        if start > 0.0:
+            ns = round(start * 1e9)
+            fb.start.sec, fb.start.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
         fb.desired = JointTrajectoryPoint(positions=desired.positions.tolist(),
                                           velocities=desired.velocities.tolist(),
                                           accelerations=desired.accelerations.tolist())
@@ -503,7 +515,7 @@ class ExecutorNode(Node):
             now = time.monotonic()
             actual = self._actual()
             if now >= next_feedback:
-                self._feedback(handle, desired, actual, desired.progress, paused)
+                self._feedback(handle, desired, actual, desired.progress, paused, record.start)
                 next_feedback = now + self._feedback_period
             positions, velocities = actual
             if running:

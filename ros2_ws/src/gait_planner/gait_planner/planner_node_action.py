@@ -595,6 +595,11 @@ class ExecuteGaitServer:
             stamp = now
             if fb is not None:
                 stamp = _seconds(fb.header.stamp)
+                began = _seconds(fb.start)
+                if began > start + 1e-3:  # the goal came late: the executor started it then
+                    start = began
+                    traj.header.stamp = fb.start
+                    self.node.trajectory_pub.publish(traj)  # the record: the real start
                 if fb.paused and paused_since is None:
                     paused_since = stamp
                 elif not fb.paused and paused_since is not None:

@@ -41,6 +41,7 @@ __all__ = [
     'interpolate_pose',
     'inverse',
     'matrix_to_quaternion',
+    'pose_fields_array',
     'quaternion_to_matrix',
     'quaternion_to_yaw',
     'relative',
@@ -279,6 +280,22 @@ def to_pose_fields(group: LieGroup | str, pose: object) -> PoseFields:
         quat = yaw_to_quaternion(q[-1])
     x, y = (float(q[0]), float(q[1])) if grp is SE2 else (0.0, 0.0)
     return PoseFields(x, y, tuple(float(v) for v in quat))  # type: ignore[arg-type]
+
+
+def pose_fields_array(
+        group: LieGroup | str, poses: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """
+    Return the ROS pose fields of many fiber poses at once: x (N,), y (N,), quaternions (N, 4).
+
+    The same conventions as :func:`to_pose_fields`, vectorised (a predicted path of hundreds
+    of SO(3) poses costs one matrix-to-quaternion call, not one per pose).
+    """
+    grp = group_of(group)
+    q = np.asarray(poses, dtype=float).reshape(-1, grp.dim)
+    quat = matrix_to_quaternion(SO3.matrix(q)) if grp is SO3 else yaw_to_quaternion(q[:, -1])
+    zeros = np.zeros(len(q))
+    x, y = (q[:, 0], q[:, 1]) if grp is SE2 else (zeros, zeros)
+    return x, y, quat
 
 
 def from_pose_fields(group: LieGroup | str, x: object, y: object,

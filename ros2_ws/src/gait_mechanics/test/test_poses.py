@@ -260,3 +260,15 @@ def test_twist_and_body_velocity(group, xi, linear, angular) -> None:
     lin, ang = twist_from_body_velocity(group, xi)
     assert lin == pytest.approx(linear) and ang == pytest.approx(angular)
     assert body_velocity_from_twist(group, lin, ang) == pytest.approx(xi)
+
+
+@pytest.mark.parametrize('group', [SE2, SO2, SO3])
+def test_pose_fields_of_many_poses_are_those_of_each_pose(group: object) -> None:
+    from gait_mechanics.poses import pose_fields_array, to_pose_fields
+
+    poses = np.random.default_rng(5).uniform(-3.0, 3.0, size=(40, group.dim))
+    xs, ys, quats = pose_fields_array(group, poses)
+    for k, pose in enumerate(poses):
+        one = to_pose_fields(group, pose)
+        assert (xs[k], ys[k]) == pytest.approx((one.x, one.y), abs=0.0)
+        assert quats[k] == pytest.approx(one.quaternion, abs=1e-15)

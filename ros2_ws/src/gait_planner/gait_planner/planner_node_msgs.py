@@ -6,7 +6,7 @@ from typing import Any
 
 from builtin_interfaces.msg import Duration, Time
 from gait_interfaces.msg import GaitInfo, GaitPrediction, GaitRequest
-from gait_mechanics.poses import to_pose_fields
+from gait_mechanics.poses import pose_fields_array, to_pose_fields
 from gait_planner import planning
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -88,8 +88,8 @@ def path_msg(plan: planning.Plan, stamp: Time, frame_id: str = 'odom') -> Path:
     msg = Path()
     msg.header.frame_id = frame_id
     msg.header.stamp = stamp
-    for pose in plan.path_poses:
-        x, y, _, quat = pose_to_xy_yaw(plan.group, pose)
+    xs, ys, quats = pose_fields_array(plan.group, plan.path_poses)
+    for x, y, quat in zip(xs.tolist(), ys.tolist(), quats.tolist(), strict=True):
         ps = PoseStamped()
         ps.header.frame_id = frame_id
         ps.header.stamp = stamp

@@ -148,8 +148,16 @@ def _placements(desc: Any, values: Mapping[str, float]
     subs = {sp.Symbol(k, real=True): float(v) for k, v in values.items()}
     base = list(desc.base)
 
+    def sym(e: Any) -> Any:
+        """Return a description's expression (parsed already) or number as sympy; never text."""
+        if isinstance(e, sp.Basic):
+            return e
+        if isinstance(e, int | float) and not isinstance(e, bool):
+            return sp.Float(e) if isinstance(e, float) else sp.Integer(e)
+        raise TypeError(f'a description holds expressions and numbers, got {type(e).__name__}')
+
     def fn(exprs: list[Any]) -> Callable[[np.ndarray], np.ndarray]:
-        exprs = [sp.sympify(e).subs(subs) for e in exprs]
+        exprs = [sym(e).subs(subs) for e in exprs]
         f = sp.lambdify(base, exprs, modules='numpy')
         return lambda r: np.array([float(v) for v in f(*np.asarray(r, float))], dtype=float)
 
@@ -169,9 +177,9 @@ def _placements(desc: Any, values: Mapping[str, float]
             def pose(r: np.ndarray, fpo: Any = fpo) -> tuple[np.ndarray, np.ndarray]:
                 v = fpo(r)
                 return np.array([v[0], v[1], 0.0]), _rotz(v[2])
-            izz = float(sp.sympify(b.inertia).subs(subs))
+            izz = float(sym(b.inertia).subs(subs))
             inertia = np.diag([izz / 2.0, izz / 2.0, izz])
-        mass = float(sp.sympify(b.mass).subs(subs))
+        mass = float(sym(b.mass).subs(subs))
         bodies.append(_Placement(b.name, pose, mass, inertia))
     wheels = []
     for w in desc.wheels:

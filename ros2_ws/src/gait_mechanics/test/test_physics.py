@@ -29,6 +29,11 @@ mujoco = pytest.importorskip('mujoco')
 from gait_mechanics import physics  # noqa: E402 (after the skip: needs mujoco at run time)
 
 
+def _value(e: object, subs: dict) -> float:
+    """Evaluate a description's expression (already parsed sympy) or number."""
+    return float(e.subs(subs)) if isinstance(e, sp.Basic) else float(e)
+
+
 def _description_pose(desc: SystemDescription, name: str, r: np.ndarray,
                       values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """Position (3,) and rotation (3, 3) of a body or wheel, from the sympy expressions."""
@@ -38,12 +43,11 @@ def _description_pose(desc: SystemDescription, name: str, r: np.ndarray,
         if item.name != name:
             continue
         pos = item.position if isinstance(item, Body) else item.point
-        p = np.array([float(sp.sympify(e).subs(subs)) for e in pos] + [0.0] * (3 - len(pos)))
+        p = np.array([_value(e, subs) for e in pos] + [0.0] * (3 - len(pos)))
         if desc.group == 'SO(3)':
             R = np.array(sp.Matrix(item.orientation).subs(subs), dtype=float)
         else:
-            a = float(sp.sympify(item.orientation if isinstance(item, Body)
-                                 else item.direction).subs(subs))
+            a = _value(item.orientation if isinstance(item, Body) else item.direction, subs)
             R = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0],
                           [0, 0, 1]])
         return p, R
@@ -80,8 +84,8 @@ def test_generated_kinematics_place_every_body_and_wheel_where_the_description_d
             np.testing.assert_allclose(data.xipos[bid], p, atol=1e-9)
             np.testing.assert_allclose(data.xmat[bid].reshape(3, 3), R, atol=1e-9)
             np.testing.assert_allclose(pm.model.body_mass[bid],
-                                       max(float(sp.sympify(body.mass).subs(
-                                           {symbol(k): v for k, v in values.items()})),
+                                       max(_value(body.mass, {symbol(k): v for k, v in
+                                                              values.items()}),
                                            physics.EPS_MASS), rtol=1e-12)
         for wheel in desc.wheels:
             bid = mujoco.mj_name2id(pm.model, mujoco.mjtObj.mjOBJ_BODY, 'wheel_' + wheel.name)
